@@ -2,6 +2,7 @@ add_library(lida_framework SHARED
   src/activation.cpp
   src/agent.cpp
   src/config.cpp
+  src/distributed.cpp
   src/error.cpp
   src/events.cpp
   src/experiment.cpp

@@ -132,6 +132,9 @@ struct ExperimentRequest {
   std::optional<std::uint64_t> seed;  // --seed
   std::vector<std::string> sets;      // --set, as typed
   unsigned threads = 1;               // --threads
+  // --mpi: distribute the units over the ranks of an MPI job (lida/distributed.hpp); only
+  // rank 0 writes files and prints. Without an MPI build this is a usage error.
+  bool mpi = false;
   bool plots = true;                  // false: --no-plots (the file's `plots` still counts)
   ProgressMode progress = ProgressMode::kLines;
   // Set (e.g. by a SIGINT handler) to stop: units finish their current trial and stop, the
