@@ -20,6 +20,7 @@ world:
     dt: 0.004166666666666667     # s, at most 1/240
     substeps_per_tick: 4
     solver_iterations: 50
+    solver_residual_threshold: 0.0  # N^2 s^2; 0: every iteration runs
     gravity: [0.0, 0.0, -9.81]   # m/s^2
     arm_base: {xyz: [0.0, 0.0, 0.10], rpy: [0.0, 0.0, 0.0]}  # m, rad: 0.10 m above the table top
     tip_link: gripper_palm_link

@@ -50,7 +50,13 @@ PrincipalInertia principal_inertia(const LinkSpec& link) {
 BulletScene::BulletScene(const ArmModel& model, const WorldConfig& config, const std::vector<int>& finger_dofs,
                          const Eigen::VectorXd& q) {
   const double dt = config.physics.dt;
-  collision_config = std::make_unique<btDefaultCollisionConfiguration>();
+  // Bullet's default pools (4096 manifolds and 4096 collision algorithms, zeroed on
+  // construction) cost more than a short trial's physics; this scene has a handful of
+  // contact pairs, and a pool that runs out falls back to the heap.
+  btDefaultCollisionConstructionInfo pools;
+  pools.m_defaultMaxPersistentManifoldPoolSize = 64;
+  pools.m_defaultMaxCollisionAlgorithmPoolSize = 64;
+  collision_config = std::make_unique<btDefaultCollisionConfiguration>(pools);
   dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
   broadphase = std::make_unique<btDbvtBroadphase>();
   solver = std::make_unique<btMultiBodyConstraintSolver>();
@@ -58,6 +64,7 @@ BulletScene::BulletScene(const ArmModel& model, const WorldConfig& config, const
                                                      collision_config.get());
   world->setGravity(btVector3(config.physics.gravity[0], config.physics.gravity[1], config.physics.gravity[2]));
   world->getSolverInfo().m_numIterations = config.physics.solver_iterations;
+  world->getSolverInfo().m_leastSquaresResidualThreshold = config.physics.solver_residual_threshold;
 
   // Which URDF links become Bullet bodies: the root (the fixed base), every
   // link moved by a joint, and fixed-jointed links with mass. Massless

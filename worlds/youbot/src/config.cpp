@@ -64,6 +64,10 @@ std::vector<std::string> validate(const WorldConfig& c) {
   if (c.physics.substeps_per_tick < 1) {
     check.error("physics.substeps_per_tick", "must be at least 1, got " + std::to_string(c.physics.substeps_per_tick));
   }
+  if (!(c.physics.solver_residual_threshold >= 0.0) || !std::isfinite(c.physics.solver_residual_threshold)) {
+    check.error("physics.solver_residual_threshold",
+                "must be a finite number >= 0, got " + num(c.physics.solver_residual_threshold));
+  }
   if (c.physics.solver_iterations < 1) {
     check.error("physics.solver_iterations", "must be at least 1, got " + std::to_string(c.physics.solver_iterations));
   }

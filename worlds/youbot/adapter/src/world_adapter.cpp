@@ -6,8 +6,11 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <sstream>
 #include <system_error>
+#include <variant>
 
 #include <lida/config.hpp>
 #include <lida/fields.hpp>
@@ -51,6 +54,7 @@ class ConfigReader {
     c.physics.dt = p_.get_double("dt");
     c.physics.substeps_per_tick = static_cast<int>(p_.get_int("substeps_per_tick"));
     c.physics.solver_iterations = static_cast<int>(p_.get_int("solver_iterations"));
+    c.physics.solver_residual_threshold = p_.get_double("solver_residual_threshold");
     vec3_param("gravity", c.physics.gravity);
     pose_param("arm_base", c.arm_base);
     c.tip_link = p_.get_string("tip_link");
@@ -354,7 +358,11 @@ Manifest YoubotLidaWorld::manifest() {
       .param_int("substeps_per_tick", d.physics.substeps_per_tick, 1, 1000,
                  "physics steps per agent tick (one tick lasts dt × substeps_per_tick)", "steps")
       .param_int("solver_iterations", d.physics.solver_iterations, 1, 1000,
-                 "sequential-impulse solver iterations per step (at 10 a 0.3 kg box slips 1-2 cm)")
+                 "sequential-impulse solver iterations per step (the probe's slip of a 0.3 kg box: 0.09 mm at 50, "
+                 "0.17 mm at 20, 0.5 mm at 10)")
+      .param_double("solver_residual_threshold", d.physics.solver_residual_threshold, 0.0, 1.0,
+                    "the solver stops early once an iteration's squared impulse change falls to this (0: never)",
+                    "N^2 s^2")
       .param_doubles("gravity", std::vector<double>(d.physics.gravity.begin(), d.physics.gravity.end()), -100.0,
                      100.0, "gravity vector (x, y, z), world z up", "m/s^2")
       .param_yaml("arm_base", false,
@@ -410,8 +418,23 @@ const std::vector<std::string>& YoubotLidaWorld::trial_setting_names() {
 void YoubotLidaWorld::configure(const Params& params, Diagnostics& diag) {
   ready_ = false;
   world_.reset();
-  grasped_starts_.clear();
   tone_tick_ = params.get_int("tone_tick");
+  // The sensor seed and the tone do not reach the physics of the scripted grasp.
+  physics_key_.clear();
+  for (const std::string& name : params.order()) {
+    if (name == "seed" || name == "tone_tick") continue;
+    const ParamValue& v = params.values().at(name);
+    std::ostringstream text;
+    text << std::hexfloat;  // numbers exactly: two worlds share a start only if nothing differs
+    if (const auto* d = std::get_if<double>(&v)) {
+      text << *d;
+    } else if (const auto* list = std::get_if<std::vector<double>>(&v)) {
+      for (double x : *list) text << x << " ";
+    } else {
+      text << value_to_text(v);
+    }
+    physics_key_ += name + "=" + text.str() + "\n";
+  }
   Diagnostics local;
   config_ = world_config_from_params(params, local);
   if (local.empty()) {
@@ -539,7 +562,7 @@ void YoubotLidaWorld::reset(const TrialSettings& trial) {
     throw ConfigError("youbot world: the trial settings give an invalid world: " + text);
   }
   // Before the trial's world replaces the last one, so a failure leaves that one consistent.
-  const GraspedStart* start = grasped ? &grasped_start(c) : nullptr;
+  const std::shared_ptr<const GraspedStart> start = grasped ? grasped_start(c) : nullptr;
   const bool same = world_ && c.object.mass == trial_config_.object.mass &&
                     c.object.friction == trial_config_.object.friction &&
                     c.object.pose.xyz == trial_config_.object.pose.xyz;
@@ -574,34 +597,57 @@ void YoubotLidaWorld::reset(const TrialSettings& trial) {
   update_cache();
 }
 
-const YoubotLidaWorld::GraspedStart& YoubotLidaWorld::grasped_start(const WorldConfig& c) {
-  const std::array<double, 8> key{c.object.mass,       c.object.friction,   c.object.pose.xyz[0], c.object.pose.xyz[1],
-                                  c.object.pose.xyz[2], c.object.pose.rpy[0], c.object.pose.rpy[1], c.object.pose.rpy[2]};
-  if (auto it = grasped_starts_.find(key); it != grasped_starts_.end()) return it->second;
+std::shared_ptr<const YoubotLidaWorld::GraspedStart> YoubotLidaWorld::grasped_start(const WorldConfig& c) {
+  // One entry per configuration, computed once: the first world to ask runs the script while
+  // others asking for the same entry wait for it; other entries are not blocked meanwhile.
+  struct Entry {
+    std::once_flag once;
+    std::shared_ptr<const GraspedStart> start;
+  };
+  static std::mutex mutex;
+  static std::map<std::string, std::shared_ptr<Entry>> cache;
+  std::ostringstream key;
+  key << physics_key_ << "urdf_path=" << c.urdf_path << "\n";
+  for (double v : {c.object.mass, c.object.friction, c.object.pose.xyz[0], c.object.pose.xyz[1], c.object.pose.xyz[2],
+                   c.object.pose.rpy[0], c.object.pose.rpy[1], c.object.pose.rpy[2]})
+    key << std::hexfloat << v << " ";
+  std::shared_ptr<Entry> entry;
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    auto& slot = cache[key.str()];
+    if (!slot) slot = std::make_shared<Entry>();
+    entry = slot;
+  }
+  // A failure leaves the flag unset (call_once rethrows), so the next world tries again.
+  std::call_once(entry->once, [&] { entry->start = script_grasp(c); });
+  return entry->start;
+}
+
+std::shared_ptr<const YoubotLidaWorld::GraspedStart> YoubotLidaWorld::script_grasp(const WorldConfig& c) {
   ProbePlan plan;
   try {
     plan = make_probe_plan(c);
   } catch (const std::runtime_error& e) {
     throw ConfigError(std::string("youbot world: trial setting start.grasped: ") + e.what());
   }
-  GraspedStart start;
+  auto start = std::make_shared<GraspedStart>();
   try {
     // The probe's reach, descent, settling and closing in a world of its own; its sensor
     // noise does not reach the physics, so its seed does not matter.
     YoubotWorld script(c);
-    start.rest_z = script.ground_truth().object.position.z();
+    start->rest_z = script.ground_truth().object.position.z();
     for (std::uint64_t tick = 0; tick < plan.lift_start_tick; ++tick) {
       script.set_command(plan.command(tick));
       script.advance();
     }
-    start.state = script.save_state();
+    start->state = script.save_state();
   } catch (const SimulationFault& e) {
     throw RuntimeError("youbot world (start.grasped, object.mass " + num(c.object.mass) +
                        " kg): the scripted reach and grasp failed: " + std::string(e.what()));
   } catch (const std::invalid_argument& e) {
     throw ConfigError(std::string("youbot world: the trial settings give an invalid world: ") + e.what());
   }
-  return grasped_starts_.emplace(key, std::move(start)).first->second;
+  return start;
 }
 
 void YoubotLidaWorld::reset_command() {

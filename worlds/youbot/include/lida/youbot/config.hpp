@@ -21,6 +21,9 @@ struct PhysicsConfig {
   double dt = 1.0 / 240.0;          ///< s; one Bullet step, must be in (0, 1/240]
   int substeps_per_tick = 4;        ///< physics steps per agent tick
   int solver_iterations = 50;       ///< sequential-impulse iterations per step
+  /// The solver stops before solver_iterations once the squared impulse change of an
+  /// iteration falls to this (N² s²); 0: always all iterations.
+  double solver_residual_threshold = 0.0;
   Vec3 gravity{0.0, 0.0, -9.81};    ///< m/s²
 };
 

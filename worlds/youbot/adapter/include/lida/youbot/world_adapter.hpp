@@ -87,7 +87,10 @@ class YoubotLidaWorld final : public World {
     WorldState state;
     double rest_z = 0.0;
   };
-  const GraspedStart& grasped_start(const WorldConfig& c);
+  // Shared by every world of the process with the same parameters (units on other threads
+  // included): the scripted grasp is a pure function of the configuration.
+  std::shared_ptr<const GraspedStart> grasped_start(const WorldConfig& c);
+  static std::shared_ptr<const GraspedStart> script_grasp(const WorldConfig& c);
   void update_cache();
   [[noreturn]] void fail(const std::string& what) const;
 
@@ -117,8 +120,9 @@ class YoubotLidaWorld final : public World {
   std::int64_t trial_ticks_ = 0;  // advances since the last reset
   double tone_ = 0.0;                                                // the `tone` signal
   double feedback_tip_z_ = std::numeric_limits<double>::quiet_NaN();  // the `feedback.tip_z` signal
-  // Keyed by object mass, friction, pose xyz and rpy; cleared by configure().
-  std::map<std::array<double, 8>, GraspedStart> grasped_starts_;
+  // Every parameter that reaches the physics, as text (set by configure()); with the trial's
+  // object settings it keys the process-wide cache of grasped starts.
+  std::string physics_key_;
 };
 
 }  // namespace lida::youbot
