@@ -422,6 +422,19 @@ TEST_CASE("dong2015: the fig3 checks pass on Fig. 3-like curves and fail when on
   for (const auto& c : fig3_checks({}, s)) CHECK(c.status == Status::kSkipped);
 }
 
+TEST_CASE("dong2015: grasp_slip passes up to max_slip_m, fails beyond, is skipped without slips", "[experiment][dong2015]") {
+  CheckSettings s;
+  s.max_slip_m = 0.002;
+  std::vector<Json> rows{Json{{"slip_m", 0.0005}}, Json{{"slip_m", 0.002}}, Json{{"slip_m", nullptr}}};
+  Check c = slip_check(rows, s);
+  CHECK(c.name == "grasp_slip");
+  CHECK(c.status == Status::kPass);
+  CHECK(c.detail == "largest slip 2.000 mm over 2 trials");
+  rows.push_back(Json{{"slip_m", 0.0021}});
+  CHECK(slip_check(rows, s).status == Status::kFail);
+  CHECK(slip_check({Json{{"slip_m", nullptr}}}, s).status == Status::kSkipped);
+}
+
 TEST_CASE("dong2015: analyse on Fig. 3-like probe rows, and missing tables are skipped", "[experiment][dong2015]") {
   const std::vector<double> rates{0.9, 0.7, 0.5, 0.3, 0.1};
   std::vector<Json> trials;
@@ -429,9 +442,9 @@ TEST_CASE("dong2015: analyse on Fig. 3-like probe rows, and missing tables are s
   const Analysis a = analyse(trials, fig3_probe(), rates, 65, CheckSettings{});
   for (const auto& c : a.checks) {
     INFO(c.name << ": " << c.detail);
-    CHECK(c.status == Status::kPass);
+    CHECK(c.status == (c.name == "grasp_slip" ? Status::kSkipped : Status::kPass));  // the rows have no slip_m
   }
-  CHECK(a.checks.size() == 8);
+  CHECK(a.checks.size() == 9);
   CHECK(a.passed);
   CHECK(a.passed_checks == 8);
   REQUIRE(a.curves.size() == 5);
@@ -453,7 +466,7 @@ TEST_CASE("dong2015: analyse on Fig. 3-like probe rows, and missing tables are s
   Json summary = Json::parse(out.files.at("summary.json"));
   CHECK(summary["checks"]["fig3_decline"]["status"] == "skipped");
   CHECK(summary["checks"]["fig3_decline"]["passed"].is_null());
-  CHECK(summary["checks_skipped"] == 5);
+  CHECK(summary["checks_skipped"] == 6);
   CHECK(summary["checks_passed"] == 3);
   CHECK(out.files.at("fig3_memory_of_errors.csv") == "switch_rate,tick,mean_error_m,sd_error_m,n,mean_eta\n");
 

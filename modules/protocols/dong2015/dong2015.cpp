@@ -400,6 +400,26 @@ std::vector<Check> fig3_checks(const std::vector<Curve>& curves, const CheckSett
   return {peak_order, mean_order, eta, over, decline};
 }
 
+Check slip_check(const std::vector<Json>& trials, const CheckSettings& s) {
+  Check c = make_check("grasp_slip", "the physics: the object stays in the hand (slip <= " + format_fixed(s.max_slip_m * 1000.0, 1) +
+                                         " mm at every tone)");
+  std::optional<double> worst;
+  std::size_t n = 0;
+  for (const auto& r : trials) {
+    const auto v = number_of(r, "slip_m");
+    if (!v) continue;
+    ++n;
+    if (!worst || *v > *worst) worst = *v;
+  }
+  if (!worst) {
+    c.detail = "no trial has a slip (the world has no slip_truth channel)";
+    return c;
+  }
+  c.status = *worst <= s.max_slip_m ? Status::kPass : Status::kFail;
+  c.detail = "largest slip " + format_fixed(*worst * 1000.0, 3) + " mm over " + std::to_string(n) + " trials";
+  return c;
+}
+
 Analysis analyse(const std::vector<Json>& trials, const std::vector<Json>& probe, const std::vector<double>& rates,
                  std::int64_t max_duration, const CheckSettings& s) {
   Analysis a;
@@ -409,6 +429,7 @@ Analysis analyse(const std::vector<Json>& trials, const std::vector<Json>& probe
   a.curves = summarise_fig3(a.fig3, rates);
   a.checks = fig2_checks(a.fig2_summary, s);
   for (auto& c : fig3_checks(a.curves, s)) a.checks.push_back(std::move(c));
+  a.checks.push_back(slip_check(trials, s));
   for (const auto& c : a.checks) {
     if (c.status == Status::kPass) ++a.passed_checks;
     if (c.status == Status::kFail) ++a.failed_checks;
@@ -451,7 +472,10 @@ Manifest Dong2015Protocol::manifest() {
       .param_double("washout_mass_kg", 0.2, 1e-9, 1e6, "exp2: the washout object", "kg")
       .param_int("probe_duration", 65, 1, 1000000, "exp2: the probe lift's duration; recorded from min_duration to here",
                  "ticks")
-      .param_int("after_tone_ticks", 30, 0, 1000000, "ticks run after the tone before the feedback is shown", "ticks")
+      .param_int("after_tone_ticks", 2, 0, 1000000,
+                 "ticks run after the tone before the feedback is shown (the agent selects hold on the tick after it "
+                 "hears the tone; what the trial records is fixed at the tone)",
+                 "ticks")
       .param_int("setup_timeout_ticks", 600, 1, 100000000,
                  "ticks to wait for the first lift step (and for each next lift tick) before giving up", "ticks")
       .param_string("truth", std::string("tip.z"), "the world's ground-truth channel of the gripper-tip height")
@@ -466,6 +490,10 @@ Manifest Dong2015Protocol::manifest() {
       .param_double("decline_ratio", 0.7, 0.0, kInf, "check fig2_decline: the error at max_duration is at most this × the peak")
       .param_double("eta_low_max", 0.65, -kInf, kInf, "check fig3_eta_extremes: mean η below this at the highest rate")
       .param_double("eta_high_min", 1.35, -kInf, kInf, "check fig3_eta_extremes: mean η above this at the lowest rate")
+      .param_double("max_slip_m", 0.002, 0.0, kInf, "check grasp_slip: the largest slip of the object in the hand at a tone",
+                    "m")
+      .param_string("slip_truth", std::string("object.slip"),
+                    "the world's ground-truth channel of the object's slip in the hand, read at each tone (\"\": none)")
       .param_double("fig3_decline_ratio", 0.9, 0.0, kInf,
                     "check fig3_decline: every curve but the highest rate's ends at most this × its peak")
       .build();
@@ -498,6 +526,8 @@ void Dong2015Protocol::configure(const Params& p, Diagnostics& diag) {
   checks_.eta_low_max = p.get_double("eta_low_max");
   checks_.eta_high_min = p.get_double("eta_high_min");
   checks_.fig3_decline_ratio = p.get_double("fig3_decline_ratio");
+  checks_.max_slip_m = p.get_double("max_slip_m");
+  slip_truth_ = p.get_string("slip_truth");
 
   // The experiments, always in the order exp1, exp2.
   const auto& names = p.get_strings("experiments");
@@ -572,6 +602,7 @@ void Dong2015Protocol::run_unit(std::size_t unit, UnitRunner& runner) {
   if (world == nullptr)
     throw ConfigError("protocol dong2015: the agent file '" + agent.config().file + "' has no world");
   world->truth_value(truth_);  // throws ConfigError naming the channels there are
+  if (!slip_truth_.empty()) world->truth_value(slip_truth_);
   const std::size_t tone = world->signal_index(tone_signal_);
   const std::size_t feedback = world->signal_index(feedback_signal_);
 
@@ -602,6 +633,7 @@ void Dong2015Protocol::run_unit(std::size_t unit, UnitRunner& runner) {
   struct Outcome {
     Json eta, n, s;
     Sample at_tone;
+    Json slip;  // the slip truth at the tone, null without a slip_truth
   };
   // One trial: start it, wait for the first lift step, sound the tone so that it is heard on
   // the tick whose estimate has lift_ticks == duration, let the agent stop, show the feedback.
@@ -626,6 +658,7 @@ void Dong2015Protocol::run_unit(std::size_t unit, UnitRunner& runner) {
                          " on the tick of the tone (got lift_ticks " + lift_text(sink.last_lift()) + ")");
     Outcome out;
     out.at_tone = *s;
+    if (!slip_truth_.empty()) out.slip = world->truth_value(slip_truth_);
     if (after_tone_ticks_ > 0) {
       agent.run_ticks(after_tone_ticks_);
       if (!sink.bad().empty()) throw RuntimeError(where() + sink.bad());
@@ -659,6 +692,7 @@ void Dong2015Protocol::run_unit(std::size_t unit, UnitRunner& runner) {
     row["estimated_m"] = o.at_tone.estimate;
     row["actual_m"] = o.at_tone.actual;
     row["error_m"] = o.at_tone.estimate - o.at_tone.actual;
+    row["slip_m"] = o.slip;  // not a column of trials.csv: the grasp_slip check reads it
     runner.record("trials", std::move(row));
     runner.trial_done();
   };

@@ -128,10 +128,14 @@ struct CheckSettings {
   double eta_low_max = 0.65;          // fig3_eta_extremes: mean η < this at the highest rate
   double eta_high_min = 1.35;         //   and > this at the lowest
   double fig3_decline_ratio = 0.9;    // fig3_decline: final ≤ ratio × peak, peak not at the last tick
+  double max_slip_m = 0.002;          // grasp_slip: the object's slip in the hand at every tone ≤ this
 };
 
 // fig2_overestimation, fig2_peak_window, fig2_decline (skipped without exp1 data).
 std::vector<Check> fig2_checks(const Fig2Summary& fig2, const CheckSettings& s);
+// grasp_slip: the largest `slip_m` of the trial rows (the object's displacement in the hand at
+// the tone) is at most max_slip_m; skipped when no row has one.
+Check slip_check(const std::vector<Json>& trials, const CheckSettings& s);
 // fig3_peak_order, fig3_mean_order, fig3_eta_extremes, fig3_overestimation, fig3_decline
 // (skipped when the curves they compare are missing).
 std::vector<Check> fig3_checks(const std::vector<Curve>& curves, const CheckSettings& s);
@@ -178,9 +182,9 @@ class Dong2015Protocol final : public Protocol {
   std::int64_t washout_trials_ = 0;
   double washout_mass_kg_ = 0.2, light_mass_kg_ = 0.1, heavy_mass_kg_ = 0.3;
   std::int64_t probe_duration_ = 65;
-  std::int64_t after_tone_ticks_ = 30;
+  std::int64_t after_tone_ticks_ = 2;
   std::int64_t setup_timeout_ticks_ = 600;
-  std::string truth_, estimate_field_, tone_signal_, feedback_signal_;
+  std::string truth_, estimate_field_, tone_signal_, feedback_signal_, slip_truth_;
   CheckSettings checks_;
 };
 
