@@ -14,6 +14,7 @@ option(LIDA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(LIDA_BUILD_TESTS "Build the Catch2 tests" ON)
 option(LIDA_BUILD_FRAMEWORK "Build the framework, modules and CLI (OFF builds only standalone components)" ON)
 option(LIDA_WERROR "Treat warnings as errors" OFF)
+option(LIDA_WITH_MPI "Run experiments over the ranks of an MPI job (lida experiment --mpi; docs/cluster.md)" OFF)
 set(LIDA_EXCLUDE "" CACHE STRING "Component folders (names under modules/, worlds/, tests/) to leave out of the build")
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)

@@ -2,6 +2,8 @@
 #include "command_set.hpp"
 #include "world_commands.hpp"
 #include "experiment_commands.hpp"
+#include "sweep_commands.hpp"
+#include "bench_paper.hpp"
 
 #include <atomic>
 #include <csignal>
@@ -219,6 +221,17 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
   btick->add_option("--tasks", btasks, "number of tasks")->check(CLI::PositiveNumber);
   btick->add_option("--ticks", bticks, "number of ticks")->check(CLI::PositiveNumber);
 
+  PaperBenchRequest bpaper;
+  auto* bpaper_cmd = bench->add_subcommand(
+      "paper", "Agent overhead: the same trials through the full agent and as bare physics replaying its motor commands");
+  bpaper_cmd->add_option("--experiment", bpaper.experiment, "experiment file (default: config/experiments/paper.yaml)");
+  bpaper_cmd->add_option("--trials", bpaper.trials, "trials per pass, split over the conditions (default 300)")
+      ->check(CLI::PositiveNumber);
+  bpaper_cmd->add_option("--repeats", bpaper.repeats, "timed passes; medians are printed (default 3)")
+      ->check(CLI::PositiveNumber);
+  bpaper_cmd->add_option("--set", bpaper.sets, "override a parameter, as for `lida experiment` (repeatable)");
+  bpaper_cmd->add_option("--seed", bpaper.seed, "seed (overrides the experiment's)");
+
   CommandSet commands;
   commands.add(run, [&](std::istream& i, std::ostream& o, std::ostream& e) { return cmd_run(ro, i, o, e); });
   commands.add(validate, [&](std::istream&, std::ostream& o, std::ostream&) { return cmd_validate(vfile, vsets, o); });
@@ -229,8 +242,14 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
       << " ticks=" << r.ticks << " seconds=" << r.seconds << "\n";
     return 0;
   });
+  commands.add(bpaper_cmd, [&](std::istream&, std::ostream& o, std::ostream&) {
+    Registry registry = make_registry();
+    o << format_paper_bench(bench_paper(bpaper, registry));
+    return 0;
+  });
   add_world_commands(app, commands);
   add_experiment_commands(app, commands);
+  add_sweep_commands(app, commands);
 
   try {
     std::vector<std::string> rev(args.rbegin(), args.rend());

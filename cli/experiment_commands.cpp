@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include <lida/distributed.hpp>
 #include <lida/experiment.hpp>
 #include <lida/plugin.hpp>
 #include <lida/registry.hpp>
@@ -25,6 +26,7 @@ struct ExperimentOptions {
   std::int64_t seed = -1;
   std::vector<std::string> sets;
   unsigned threads = 1;
+  bool mpi = false;
   bool no_plots = false;
   std::string progress = "auto";
 };
@@ -38,6 +40,14 @@ ProgressMode progress_mode(const std::string& choice, std::ostream& err) {
 }
 
 int run_experiment_command(const ExperimentOptions& o, std::ostream& out, std::ostream& err) {
+  if (o.mpi) {
+    if (!mpi_built()) {
+      err << "lida: --mpi needs a build with -DLIDA_WITH_MPI=ON\n";
+      return 2;
+    }
+    // Before anything else, on the main thread: only this thread will talk to the other ranks.
+    start_mpi();
+  }
   Registry registry;
   register_builtins(registry);
   load_plugin_path(registry);
@@ -48,6 +58,7 @@ int run_experiment_command(const ExperimentOptions& o, std::ostream& out, std::o
   if (o.seed >= 0) req.seed = static_cast<std::uint64_t>(o.seed);
   req.sets = o.sets;
   req.threads = o.threads;
+  req.mpi = o.mpi;
   req.plots = !o.no_plots;
   req.progress = progress_mode(o.progress, err);
   req.stop = &g_stop;
@@ -73,6 +84,9 @@ void add_experiment_commands(CLI::App& app, CommandSet& set) {
                   "override: protocol.params.x=v, agent.<key path>=v for the agent file, seed=N (repeatable)");
   sub->add_option("--threads", o->threads, "run units on this many threads (the outputs do not depend on it)")
       ->check(CLI::Range(1u, 1024u));
+  sub->add_flag("--mpi", o->mpi,
+                "distribute the units over the ranks of an MPI job (mpirun, srun); rank 0 writes the outputs, "
+                "which do not depend on the number of ranks (docs/cluster.md)");
   sub->add_flag("--no-plots", o->no_plots, "do not run the protocol's plot script");
   sub->add_option("--progress", o->progress, "progress on stderr: auto (a bar on a terminal), bar, lines, none")
       ->check(CLI::IsMember({"auto", "bar", "lines", "none"}));

@@ -1,5 +1,6 @@
 #include "lida/agent.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <sstream>
 #include <thread>
@@ -14,6 +15,32 @@ double wall_seconds() {
   return duration<double>(steady_clock::now().time_since_epoch()).count();
 }
 }  // namespace
+
+std::size_t WorldTape::advances() const {
+  return static_cast<std::size_t>(
+      std::count_if(entries.begin(), entries.end(), [](const Entry& e) { return e.op == Op::kAdvance; }));
+}
+
+void WorldTape::replay(World& world) const {
+  for (const Entry& e : entries) {
+    switch (e.op) {
+      case Op::kReset:
+        world.reset(resets.at(e.index));
+        break;
+      case Op::kCommand:
+        world.command(e.index, e.value);
+        break;
+      case Op::kAdvance:
+        world.advance();
+        break;
+    }
+  }
+}
+
+void Agent::Body::command(std::size_t index, double value) {
+  if (tape != nullptr) tape->entries.push_back({WorldTape::Op::kCommand, static_cast<std::uint32_t>(index), value});
+  world->command(index, value);
+}
 
 Agent::Agent(const AgentConfig& config, Registry& registry, spdlog::sink_ptr log_sink)
     : config_(config), rng_(config.seed), tasks_(Rng(config.seed).derive("tasks").next_u64()) {
@@ -31,6 +58,7 @@ Agent::Agent(const AgentConfig& config, Registry& registry, spdlog::sink_ptr log
   if (config_.world.present) {
     keep(config_.world.registered);
     world_ = config_.world.registered->make_world();
+    body_.world = world_.get();
     world_->configure(config_.world.params, diag);
   }
 
@@ -131,7 +159,13 @@ void Agent::reset_trial(const TrialSettings& trial) {
   if (started_) stop();
   tasks_.clear();
   clock_ = Clock{};
-  if (world_) world_->reset(trial);
+  if (world_) {
+    if (body_.tape != nullptr) {
+      body_.tape->entries.push_back({WorldTape::Op::kReset, static_cast<std::uint32_t>(body_.tape->resets.size()), 0.0});
+      body_.tape->resets.push_back(trial);
+    }
+    world_->reset(trial);
+  }
   for (Module* m : module_order_) m->reset();
   Diagnostics diag;
   create_tasks(diag);
@@ -144,7 +178,10 @@ void Agent::tick() {
   clock_.tick = tasks_.current_tick() + 1;
   for (Module* m : module_order_) m->decay(1);
   tasks_.tick();
-  if (world_) world_->advance();
+  if (world_) {
+    if (body_.tape != nullptr) body_.tape->entries.push_back({WorldTape::Op::kAdvance, 0, 0.0});
+    world_->advance();
+  }
   for (auto& obs : observers_) obs(*this);
   if (real_time_factor_ > 0.0) pace();
 }

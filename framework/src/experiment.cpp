@@ -11,11 +11,14 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <deque>
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -29,6 +32,7 @@
 
 #include "lida/agent.hpp"
 #include "lida/cognition.hpp"
+#include "lida/distributed.hpp"
 
 extern char** environ;
 
@@ -272,9 +276,10 @@ class Progress {
     err_.flush();
   }
 
-  void add() {
+  // `n` more trials done: one from a unit running here, a whole unit's from another rank.
+  void add(std::size_t n = 1) {
     std::lock_guard<std::mutex> lock(mutex_);
-    ++done_;
+    done_ += n;
     if (mode_ == ProgressMode::kBar) {
       const double t = now_s();
       if (t - last_draw_ >= 0.1 || done_ == total_) {
@@ -352,6 +357,8 @@ struct UnitSlot {
   std::exception_ptr error;
   std::string fault;  // a runtime failure that ended the unit under on_fault: continue
   std::size_t trials_begun = 0;
+  std::size_t trials_done = 0;
+  int rank = 0;  // the MPI rank that ran it
 };
 
 class UnitRunnerImpl final : public UnitRunner {
@@ -373,7 +380,10 @@ class UnitRunnerImpl final : public UnitRunner {
   }
   void record(const std::string& table, Json row) override { slot_.tables[table].push_back(std::move(row)); }
   bool interrupted() const override { return stop_(); }
-  void trial_done() override { progress_.add(); }
+  void trial_done() override {
+    ++slot_.trials_done;
+    progress_.add();
+  }
 
  private:
   Agent& agent_;
@@ -699,65 +709,473 @@ std::vector<std::string> plot_script_dirs(const std::vector<std::string>& extra)
   return dirs;
 }
 
-ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registry, std::ostream& out, std::ostream& err) {
-  ExperimentOutcome result;
-  const SplitOverrides ov = split_experiment_overrides(req.sets, req.seed);
-  const ExperimentSpec spec = load_experiment(req.file, ov, registry);
-  result.name = spec.name;
+// -----------------------------------------------------------------------------------------------
+// Running the units
 
-  std::unique_ptr<Protocol> protocol = spec.protocol->make_protocol();
+namespace {
+
+// Everything a run needs before its first unit starts; every rank of a distributed run builds
+// it the same way from the same files.
+struct Prepared {
+  ExperimentSpec spec;
+  std::unique_ptr<Protocol> protocol;
+  std::vector<ConditionConfig> conditions;
+  std::vector<UnitSlot> slots;  // the units, numbered globally in condition order
+  std::size_t trials_total = 0;
+  std::string effective_config;  // the text of effective_config.yaml
+};
+
+Prepared prepare(const ExperimentRequest& req, Registry& registry) {
+  Prepared p;
+  const SplitOverrides ov = split_experiment_overrides(req.sets, req.seed);
+  p.spec = load_experiment(req.file, ov, registry);
+  p.protocol = p.spec.protocol->make_protocol();
   {
     Diagnostics diag;
-    protocol->configure(spec.protocol_params, diag);
+    p.protocol->configure(p.spec.protocol_params, diag);
     diag.throw_if_any();
   }
-  const std::vector<ConditionConfig> conditions = build_conditions(spec, *protocol, registry);
+  p.conditions = build_conditions(p.spec, *p.protocol, registry);
 
-  // The units, numbered globally in condition order.
-  std::vector<UnitSlot> slots;
-  for (std::size_t c = 0; c < conditions.size(); ++c) {
-    const std::size_t n = protocol->units(c);
-    result.trials_total += n * protocol->trials_per_unit(c);
+  for (std::size_t c = 0; c < p.conditions.size(); ++c) {
+    const std::size_t n = p.protocol->units(c);
+    p.trials_total += n * p.protocol->trials_per_unit(c);
     for (std::size_t u = 0; u < n; ++u) {
       UnitSlot s;
       s.condition = c;
       s.unit = u;
-      slots.push_back(std::move(s));
+      p.slots.push_back(std::move(s));
     }
   }
 
-  FileOutputDir dir(req.out_dir);
-  {
-    YAML::Node eff = spec.to_yaml();
-    eff["units"] = slots.size();
-    eff["trials"] = result.trials_total;
-    for (const auto& c : conditions) {
-      YAML::Node cn(YAML::NodeType::Map);
-      cn["label"] = c.label;
-      cn["overrides"] = YAML::Node(YAML::NodeType::Sequence);
-      for (const auto& o : c.overrides) cn["overrides"].push_back(o);
-      cn["agent"] = c.agent.to_yaml();
-      eff["conditions"].push_back(cn);
-    }
-    tidy_numbers(eff);
-    YAML::Emitter e;
-    e << eff;
-    dir.write_text("effective_config.yaml",
-                   "# The experiment as run: every default filled in, and the agent configuration of each\n"
-                   "# condition. Each unit's agent seed is derived from `seed` and the unit's index.\n" +
-                       std::string(e.c_str()) + "\n");
+  YAML::Node eff = p.spec.to_yaml();
+  eff["units"] = p.slots.size();
+  eff["trials"] = p.trials_total;
+  for (const auto& c : p.conditions) {
+    YAML::Node cn(YAML::NodeType::Map);
+    cn["label"] = c.label;
+    cn["overrides"] = YAML::Node(YAML::NodeType::Sequence);
+    for (const auto& o : c.overrides) cn["overrides"].push_back(o);
+    cn["agent"] = c.agent.to_yaml();
+    eff["conditions"].push_back(cn);
   }
+  tidy_numbers(eff);
+  YAML::Emitter e;
+  e << eff;
+  p.effective_config =
+      "# The experiment as run: every default filled in, and the agent configuration of each\n"
+      "# condition. Each unit's agent seed is derived from `seed` and the unit's index.\n" +
+      std::string(e.c_str()) + "\n";
+  return p;
+}
+
+// What the units of one run share, whichever process runs them.
+struct UnitPool {
+  std::vector<UnitSlot>& slots;
+  unsigned threads;
+  std::function<void(std::size_t)> run_slot;
+  std::function<bool()> stop;
+  std::atomic<bool>& failed;
+  // Rank 0: another rank was interrupted. Other ranks: rank 0 said stop.
+  std::atomic<bool>& stop_elsewhere;
+  Progress& progress;
+};
+
+// ---------------------------------------------------------------------------------------------
+// A distributed run (--mpi)
+//
+// Every rank prepares the run from the same files and runs `threads` worker threads. Rank 0's
+// main thread hands out unit indices, one per request, in the order the requests arrive from
+// its own workers and from the other ranks, so a slow unit holds up only the worker that runs
+// it. The other ranks' main threads forward their workers' requests and send each finished
+// unit's result (its tables, trial count, fault, error) to rank 0, which merges every unit in
+// unit order as a single process does. Only the main threads call MPI (MPI_THREAD_FUNNELED);
+// they poll, sleeping briefly, rather than wait in MPI, which would keep a core busy.
+
+constexpr int kTagRequest = 1;    // rank k -> 0: a worker of mine wants a unit
+constexpr int kTagAssign = 2;     // 0 -> k: the unit to run, or -1: none left
+constexpr int kTagResult = 3;     // k -> 0: a finished unit
+constexpr int kTagInterrupt = 4;  // k -> 0: I was interrupted (Ctrl-C)
+constexpr int kTagFinished = 5;   // k -> 0: my workers ended; nothing more comes from me
+constexpr int kTagStop = 6;       // 0 -> k: end your units after their current trial
+constexpr int kTagVerdict = 7;    // 0 -> k: how the run ended, so that every rank exits alike
+
+constexpr std::chrono::milliseconds kPoll{2};
+
+mpi::Bytes cbor(const Json& j) { return Json::to_cbor(j); }
+Json from_cbor(const mpi::Bytes& b) { return Json::from_cbor(b); }
+
+// An exception as data, to send it to another rank.
+Json error_json(const std::exception_ptr& error) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const ConfigError& e) {
+    Json ds = Json::array();
+    for (const auto& d : e.diagnostics())
+      ds.push_back(
+          Json{{"file", d.file}, {"line", d.line}, {"column", d.column}, {"path", d.path}, {"message", d.message}});
+    return Json{{"kind", "config"}, {"message", e.what()}, {"diagnostics", std::move(ds)}};
+  } catch (const RuntimeError& e) {
+    return Json{{"kind", "runtime"}, {"message", e.what()}};
+  } catch (const std::exception& e) {
+    return Json{{"kind", "other"}, {"message", e.what()}};
+  } catch (...) {
+    return Json{{"kind", "other"}, {"message", "an exception of unknown type"}};
+  }
+}
+
+// The exception error_json described, naming `rank` (if >= 0) as where it happened. A
+// configuration error stays one (exit code 2); anything else becomes a RuntimeError (1).
+std::exception_ptr error_from_json(const Json& j, int rank) {
+  const std::string prefix = rank >= 0 ? "rank " + std::to_string(rank) : "";
+  if (j.at("kind") == "config") {
+    std::vector<Diagnostic> ds;
+    for (const auto& x : j.at("diagnostics")) {
+      Diagnostic d{x.at("file").get<std::string>(), x.at("line").get<int>(), x.at("column").get<int>(),
+                   x.at("path").get<std::string>(), x.at("message").get<std::string>()};
+      if (!prefix.empty()) d.file = d.file.empty() ? prefix : prefix + ": " + d.file;
+      ds.push_back(std::move(d));
+    }
+    return std::make_exception_ptr(ConfigError(std::move(ds)));
+  }
+  const std::string message = j.at("message").get<std::string>();
+  return std::make_exception_ptr(RuntimeError(prefix.empty() ? message : prefix + ": " + message));
+}
+
+std::exception_ptr with_rank(const std::exception_ptr& error, int rank) {
+  return error_from_json(error_json(error), rank);
+}
+
+std::uint64_t fnv1a(const std::string& text) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+// Runs `setup` on every rank, then makes the ranks agree before any unit runs: if it failed
+// anywhere, every rank throws the same failure (rank 0's own, else the lowest failing rank's,
+// naming it), so that rank 0 reports it and every rank exits with the same code.
+void agree_on_setup(const std::function<void()>& setup, const Prepared& p, std::ostream& err) {
+  std::exception_ptr failure;
+  try {
+    setup();
+  } catch (...) {
+    failure = std::current_exception();
+  }
+  Json mine{{"ok", failure == nullptr}};
+  if (failure) {
+    mine["error"] = error_json(failure);
+  } else {
+    mine["units"] = p.slots.size();
+    mine["trials"] = p.trials_total;
+    mine["config"] = fnv1a(p.effective_config);
+  }
+  std::vector<Json> ranks;
+  for (const auto& b : mpi::all_gather(cbor(mine))) ranks.push_back(from_cbor(b));
+  const int me = process_rank();
+  for (std::size_t r = 0; r < ranks.size(); ++r) {
+    if (ranks[r].at("ok").get<bool>()) continue;
+    if (r == 0 && me == 0) std::rethrow_exception(failure);
+    std::rethrow_exception(error_from_json(ranks[r].at("error"), r == 0 ? -1 : static_cast<int>(r)));
+  }
+  for (std::size_t r = 1; r < ranks.size(); ++r) {
+    if (ranks[r].at("units") != ranks[0].at("units") || ranks[r].at("trials") != ranks[0].at("trials"))
+      throw ConfigError("rank " + std::to_string(r) + " prepared " + ranks[r].at("units").dump() + " units (" +
+                        ranks[r].at("trials").dump() + " trials), rank 0 " + ranks[0].at("units").dump() + " (" +
+                        ranks[0].at("trials").dump() +
+                        " trials): every rank must run the same experiment (the same files, overrides and build)");
+    if (me == 0 && ranks[r].at("config") != ranks[0].at("config"))
+      err << "lida: warning: rank " << r << " runs a different effective configuration than rank 0 (another "
+          << "file or plugin path on its node?); its units use its own\n";
+  }
+}
+
+// The hand-over between a rank's worker threads and its main thread, which alone talks to the
+// other ranks: workers ask for units and hand in results, the main thread answers.
+class Dispatcher {
+ public:
+  explicit Dispatcher(unsigned workers) : answers_(workers, kPending), running_(workers) {}
+
+  // A worker's request: the unit to run next, or nothing when there is none left for it.
+  std::optional<std::size_t> request(unsigned worker) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    answers_[worker] = kPending;
+    asked_.push_back(worker);
+    main_.notify_one();
+    workers_.wait(lock, [&] { return answers_[worker] != kPending; });
+    if (answers_[worker] < 0) return std::nullopt;
+    return static_cast<std::size_t>(answers_[worker]);
+  }
+  void hand_in(mpi::Bytes result) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    results_.push_back(std::move(result));
+    main_.notify_one();
+  }
+  // A worker ends (after handing in its last result).
+  void exited() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    --running_;
+    changed_ = true;
+    main_.notify_one();
+  }
+
+  // The main thread: what happened since the last call, waiting at most `wait` for something.
+  struct Events {
+    std::vector<unsigned> asked;  // in the order the workers asked
+    std::vector<mpi::Bytes> results;
+    unsigned running = 0;  // workers that have not ended
+  };
+  Events take(std::chrono::milliseconds wait) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    main_.wait_for(lock, wait, [&] { return !asked_.empty() || !results_.empty() || changed_; });
+    Events e;
+    e.asked.swap(asked_);
+    e.results.swap(results_);
+    e.running = running_;
+    changed_ = false;
+    return e;
+  }
+  // Answers a worker's request: a unit index, or -1 for none.
+  void answer(unsigned worker, std::int64_t unit) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    answers_[worker] = unit;
+    workers_.notify_all();
+  }
+
+ private:
+  static constexpr std::int64_t kPending = -2;
+  std::mutex mutex_;
+  std::condition_variable main_;
+  std::condition_variable workers_;
+  std::vector<std::int64_t> answers_;
+  std::vector<unsigned> asked_;
+  std::vector<mpi::Bytes> results_;
+  unsigned running_;
+  bool changed_ = false;
+};
+
+// A finished unit as data for rank 0 (its rows are moved out of the slot).
+Json unit_result(std::size_t g, UnitSlot& s) {
+  Json tables = Json::object();
+  for (auto& [name, rows] : s.tables) {
+    Json a = Json::array();
+    for (auto& row : rows) a.push_back(std::move(row));
+    tables[name] = std::move(a);
+  }
+  s.tables.clear();
+  Json j{{"unit", g}, {"trials", s.trials_done}, {"tables", std::move(tables)}, {"fault", s.fault}};
+  if (s.error) j["error"] = error_json(s.error);
+  return j;
+}
+
+// Stores a unit another rank ran into its slot; returns its trials done. CBOR keeps every
+// double bit for bit and the key order of every row, so the merged tables are those of a run in
+// one process (a non-negative integer comes back as unsigned, which is written the same).
+std::size_t take_unit_result(Json j, std::vector<UnitSlot>& slots, int rank, std::atomic<bool>& failed) {
+  const auto g = j.at("unit").get<std::size_t>();
+  if (g >= slots.size()) throw std::runtime_error("rank " + std::to_string(rank) + " sent the result of unit " +
+                                                  std::to_string(g) + " of " + std::to_string(slots.size()));
+  UnitSlot& s = slots[g];
+  s.rank = rank;
+  Json& tables = j.at("tables");
+  for (auto it = tables.begin(); it != tables.end(); ++it) {
+    auto& dst = s.tables[it.key()];
+    for (auto& row : *it) dst.push_back(std::move(row));
+  }
+  s.fault = j.at("fault").get<std::string>();
+  s.trials_done = j.at("trials").get<std::size_t>();
+  if (j.contains("error")) {
+    s.error = error_from_json(j.at("error"), -1);
+    failed = true;
+  }
+  return s.trials_done;
+}
+
+// Rank 0: runs units on its own workers and hands out units to every rank until none is left
+// or the run stops; returns once every rank's workers ended and their results are in.
+void serve_units(UnitPool& pool) {
+  const int ranks = process_count();
+  Dispatcher local(pool.threads);
+  std::vector<std::thread> workers;
+  for (unsigned w = 0; w < pool.threads; ++w)
+    workers.emplace_back([&pool, &local, w] {
+      while (!pool.stop()) {
+        const std::optional<std::size_t> g = local.request(w);
+        if (!g) break;
+        pool.run_slot(*g);
+      }
+      local.exited();
+    });
+  std::deque<std::pair<int, unsigned>> requests;  // (rank, the worker when rank 0), in arrival order
+  std::size_t next = 0;
+  std::vector<bool> finished(static_cast<std::size_t>(ranks), false);
+  int finished_ranks = 0;
+  bool told_to_stop = false;
+  for (;;) {
+    const Dispatcher::Events events = local.take(kPoll);
+    for (const unsigned w : events.asked) requests.emplace_back(0, w);
+    while (std::optional<mpi::Message> m = mpi::receive()) {
+      switch (m->tag) {
+        case kTagRequest:
+          requests.emplace_back(m->source, 0u);
+          break;
+        case kTagResult:
+          pool.progress.add(take_unit_result(from_cbor(m->data), pool.slots, m->source, pool.failed));
+          break;
+        case kTagInterrupt:
+          pool.stop_elsewhere = true;
+          break;
+        case kTagFinished:
+          finished[static_cast<std::size_t>(m->source)] = true;
+          ++finished_ranks;
+          break;
+        default:
+          throw std::runtime_error("unexpected message (tag " + std::to_string(m->tag) + ") from rank " +
+                                   std::to_string(m->source));
+      }
+    }
+    if (!told_to_stop && pool.stop()) {
+      for (int r = 1; r < ranks; ++r)
+        if (!finished[static_cast<std::size_t>(r)]) mpi::post(r, kTagStop, {});
+      told_to_stop = true;
+    }
+    for (; !requests.empty(); requests.pop_front()) {
+      const auto [rank, worker] = requests.front();
+      std::int64_t g = -1;
+      if (!pool.stop() && next < pool.slots.size()) g = static_cast<std::int64_t>(next++);
+      if (rank == 0)
+        local.answer(worker, g);
+      else
+        mpi::post(rank, kTagAssign, cbor(Json(g)));
+    }
+    if (events.running == 0 && finished_ranks == ranks - 1) break;
+  }
+  for (auto& t : workers) t.join();
+}
+
+// Any other rank: runs the units rank 0 hands out and sends their results; returns once its
+// workers ended and rank 0 was told.
+void work_for_rank0(UnitPool& pool, const ExperimentRequest& req) {
+  Dispatcher local(pool.threads);
+  std::vector<std::thread> workers;
+  for (unsigned w = 0; w < pool.threads; ++w)
+    workers.emplace_back([&pool, &local, w] {
+      while (!pool.stop()) {
+        const std::optional<std::size_t> g = local.request(w);
+        if (!g) break;
+        pool.run_slot(*g);
+        UnitSlot& slot = pool.slots[*g];
+        mpi::Bytes result;
+        try {
+          result = cbor(unit_result(*g, slot));
+        } catch (...) {
+          pool.failed = true;
+          result = cbor(Json{{"unit", *g}, {"trials", slot.trials_done}, {"tables", Json::object()},
+                             {"fault", ""}, {"error", error_json(std::current_exception())}});
+        }
+        local.hand_in(std::move(result));
+      }
+      local.exited();
+    });
+  std::deque<unsigned> waiting;  // workers whose request went to rank 0, in order
+  bool told_interrupt = false;
+  for (;;) {
+    Dispatcher::Events events = local.take(kPoll);
+    for (const unsigned w : events.asked) {
+      mpi::post(0, kTagRequest, {});
+      waiting.push_back(w);
+    }
+    for (auto& r : events.results) mpi::post(0, kTagResult, std::move(r));
+    if (!told_interrupt && req.stop != nullptr && req.stop->load()) {
+      mpi::post(0, kTagInterrupt, {});
+      told_interrupt = true;
+    }
+    while (std::optional<mpi::Message> m = mpi::receive()) {
+      if (m->tag == kTagAssign && !waiting.empty()) {
+        local.answer(waiting.front(), from_cbor(m->data).get<std::int64_t>());
+        waiting.pop_front();
+      } else if (m->tag == kTagStop) {
+        pool.stop_elsewhere = true;
+      } else {
+        throw std::runtime_error("unexpected message (tag " + std::to_string(m->tag) + ") from rank " +
+                                 std::to_string(m->source));
+      }
+    }
+    if (events.running == 0) break;
+  }
+  for (auto& t : workers) t.join();
+  mpi::post(0, kTagFinished, {});
+}
+
+// Rank 0, at the end: tells the other ranks how the run ended (`error` null: as `outcome` says).
+void send_verdict(const std::exception_ptr& error, const ExperimentOutcome& outcome) {
+  Json v{{"trials_done", outcome.trials_done}, {"interrupted", outcome.interrupted}};
+  if (error) v["error"] = error_json(error);
+  const mpi::Bytes b = cbor(v);
+  for (int r = 1; r < process_count(); ++r) mpi::post(r, kTagVerdict, b);
+  mpi::flush();
+}
+
+// Any other rank: waits for rank 0's verdict (rank 0 writes the outputs first).
+Json wait_for_verdict() {
+  for (;;) {
+    while (std::optional<mpi::Message> m = mpi::receive()) {
+      if (m->tag == kTagVerdict) {
+        mpi::flush();
+        return from_cbor(m->data);
+      }
+      // A stop sent while this rank was finishing: nothing is left to stop.
+      if (m->tag != kTagStop)
+        throw std::runtime_error("unexpected message (tag " + std::to_string(m->tag) + ") from rank " +
+                                 std::to_string(m->source));
+    }
+    std::this_thread::sleep_for(kPoll);
+  }
+}
+
+}  // namespace
+
+ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registry, std::ostream& out, std::ostream& err) {
+  if (req.mpi) start_mpi();
+  const bool distributed = req.mpi && process_count() > 1;
+  const int rank = distributed ? process_rank() : 0;
+
+  Prepared p;
+  std::optional<FileOutputDir> dir;
+  auto setup = [&] {
+    p = prepare(req, registry);
+    if (rank == 0) {
+      dir.emplace(req.out_dir);
+      dir->write_text("effective_config.yaml", p.effective_config);
+    }
+  };
+  if (distributed)
+    agree_on_setup(setup, p, err);
+  else
+    setup();
+  const ExperimentSpec& spec = p.spec;
+  const std::vector<ConditionConfig>& conditions = p.conditions;
+  std::vector<UnitSlot>& slots = p.slots;
+
+  ExperimentOutcome result;
+  result.name = spec.name;
+  result.trials_total = p.trials_total;
 
   const unsigned threads = std::max(1u, std::min<unsigned>(req.threads, static_cast<unsigned>(std::max<std::size_t>(1, slots.size()))));
-  Progress progress(req.progress, err, result.trials_total);
+  Progress progress(rank == 0 ? req.progress : ProgressMode::kNone, err, result.trials_total);
+  const std::string per_process = std::to_string(threads) + " thread" + (threads == 1 ? "" : "s");
+  const std::string workers = distributed ? std::to_string(process_count()) + " ranks × " + per_process : per_process;
   progress.begin("experiment " + spec.name + ": " + std::to_string(result.trials_total) + " trials in " +
                  std::to_string(slots.size()) + " units (" + std::to_string(conditions.size()) + " condition" +
-                 (conditions.size() == 1 ? "" : "s") + ") on " + std::to_string(threads) + " thread" +
-                 (threads == 1 ? "" : "s") + ", output in " + req.out_dir);
+                 (conditions.size() == 1 ? "" : "s") + ") on " + workers + ", output in " + req.out_dir);
 
   spdlog::sink_ptr sink = req.log_sink ? req.log_sink : std::make_shared<spdlog::sinks::stderr_sink_mt>();
   std::atomic<bool> failed{false};
-  auto stop = [&] { return failed.load() || (req.stop != nullptr && req.stop->load()); };
+  std::atomic<bool> stop_elsewhere{false};
+  auto stop = [&] { return failed.load() || stop_elsewhere.load() || (req.stop != nullptr && req.stop->load()); };
   const Rng root(spec.seed);
 
   auto run_slot = [&](std::size_t g) {
@@ -767,14 +1185,14 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
       AgentConfig cfg = conditions[slot.condition].agent;
       cfg.seed = unit_rng.derive("agent").next_u64() >> 1;  // agent seeds are non-negative int64
       Agent agent(cfg, registry, sink);
-      std::unique_ptr<Protocol> p = spec.protocol->make_protocol();
+      std::unique_ptr<Protocol> unit_protocol = spec.protocol->make_protocol();
       Diagnostics diag;
-      p->configure(spec.protocol_params, diag);
+      unit_protocol->configure(spec.protocol_params, diag);
       diag.throw_if_any();
       UnitRunnerImpl runner(agent, unit_rng.derive("protocol"), slot.condition, conditions[slot.condition].label, slot,
                             stop, progress);
       try {
-        p->run_unit(slot.unit, runner);
+        unit_protocol->run_unit(slot.unit, runner);
       } catch (const UnitStopped&) {
       }
       agent.stop();
@@ -794,76 +1212,132 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
     }
   };
 
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    while (!stop()) {
-      const std::size_t g = next.fetch_add(1);
-      if (g >= slots.size()) break;
-      run_slot(g);
+  if (!distributed) {
+    std::atomic<std::size_t> next{0};
+    auto worker = [&] {
+      while (!stop()) {
+        const std::size_t g = next.fetch_add(1);
+        if (g >= slots.size()) break;
+        run_slot(g);
+      }
+    };
+    if (threads == 1) {
+      worker();
+    } else {
+      std::vector<std::thread> pool;
+      for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
+      for (auto& t : pool) t.join();
     }
-  };
-  if (threads == 1) {
-    worker();
   } else {
-    std::vector<std::thread> pool;
-    for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
-    for (auto& t : pool) t.join();
-  }
-  result.trials_done = progress.done();
-  result.interrupted =
-      req.stop != nullptr && req.stop->load() && !failed.load() && result.trials_done < result.trials_total;
-  if (failed) {
-    progress.finish(true);
-    for (const auto& s : slots)
-      if (s.error) std::rethrow_exception(s.error);
-  }
-  progress.finish(result.interrupted);
-
-  ExperimentData data;
-  data.interrupted = result.interrupted;
-  for (const auto& c : conditions) data.condition_labels.push_back(c.label);
-  for (auto& s : slots)
-    for (auto& [table, rows] : s.tables) {
-      auto& dst = data.tables[table];
-      dst.insert(dst.end(), std::make_move_iterator(rows.begin()), std::make_move_iterator(rows.end()));
+    UnitPool pool{slots, threads, run_slot, stop, failed, stop_elsewhere, progress};
+    // A failure here (not in a unit: those are results) leaves the ranks unable to agree on an
+    // end; ending the whole job is the way not to leave any of them waiting.
+    Json verdict;
+    try {
+      if (rank == 0) {
+        serve_units(pool);
+      } else {
+        work_for_rank0(pool, req);
+        verdict = wait_for_verdict();
+      }
+    } catch (const std::exception& e) {
+      mpi::abort_job(std::string("internal error while running the units: ") + e.what());
+    } catch (...) {
+      mpi::abort_job("internal error while running the units: an exception of unknown type");
     }
-  result.summary = protocol->write_outputs(data, dir);
-  Json faults = Json::array();
-  for (const auto& s : slots)
-    if (!s.fault.empty())
-      faults.push_back(Json{{"condition", conditions[s.condition].label}, {"unit", s.unit}, {"error", s.fault}});
-  if (!faults.empty()) {
-    dir.write_json("faults.json", faults);
-    err << "lida: warning: " << faults.size() << " unit" << (faults.size() == 1 ? "" : "s")
-        << " stopped on a runtime failure (on_fault: continue); see " << dir.path("faults.json") << "\n";
+    if (rank != 0) {
+      result.trials_done = verdict.at("trials_done").get<std::size_t>();
+      result.interrupted = verdict.at("interrupted").get<bool>();
+      result.seconds = progress.elapsed();
+      if (verdict.contains("error")) std::rethrow_exception(error_from_json(verdict.at("error"), -1));
+      return result;
+    }
   }
 
-  const std::string script = protocol->plot_script();
-  if (spec.plots && req.plots && !script.empty()) result.plot_warning = run_plot_script(script, req.out_dir, req);
-  result.files = list_files(req.out_dir);
-  result.seconds = progress.elapsed();
+  // Rank 0 (or the only process): merge, write, plot and print.
+  auto finish = [&] {
+    result.trials_done = progress.done();
+    result.interrupted = ((req.stop != nullptr && req.stop->load()) || stop_elsewhere.load()) && !failed.load() &&
+                         result.trials_done < result.trials_total;
+    if (failed) {
+      progress.finish(true);
+      for (const auto& s : slots)
+        if (s.error) std::rethrow_exception(distributed ? with_rank(s.error, s.rank) : s.error);
+    }
+    progress.finish(result.interrupted);
 
-  out << "experiment " << spec.name << ": " << result.trials_done << "/" << result.trials_total << " trials, "
-      << conditions.size() << " condition" << (conditions.size() == 1 ? "" : "s") << ", " << slots.size() << " units"
-      << (result.interrupted ? " (interrupted: the completed trials are kept)" : "") << "\n";
-  for (const auto& f : result.files) out << "  " << dir.path(f) << "\n";
-  if (!result.plot_warning.empty()) err << "lida: warning: " << result.plot_warning << "\n";
-  if (result.summary.is_object())
-    for (const auto& [k, v] : result.summary.items()) print_summary_value(out, "", k, v);
+    ExperimentData data;
+    data.interrupted = result.interrupted;
+    for (const auto& c : conditions) data.condition_labels.push_back(c.label);
+    for (auto& s : slots)
+      for (auto& [table, rows] : s.tables) {
+        auto& dst = data.tables[table];
+        dst.insert(dst.end(), std::make_move_iterator(rows.begin()), std::make_move_iterator(rows.end()));
+      }
+    result.summary = p.protocol->write_outputs(data, *dir);
+    Json faults = Json::array();
+    for (const auto& s : slots)
+      if (!s.fault.empty())
+        faults.push_back(Json{{"condition", conditions[s.condition].label}, {"unit", s.unit}, {"error", s.fault}});
+    if (!faults.empty()) {
+      dir->write_json("faults.json", faults);
+      err << "lida: warning: " << faults.size() << " unit" << (faults.size() == 1 ? "" : "s")
+          << " stopped on a runtime failure (on_fault: continue); see " << dir->path("faults.json") << "\n";
+    }
+
+    const std::string script = p.protocol->plot_script();
+    if (spec.plots && req.plots && !script.empty()) result.plot_warning = run_plot_script(script, req.out_dir, req);
+    result.files = list_files(req.out_dir);
+    result.seconds = progress.elapsed();
+
+    out << "experiment " << spec.name << ": " << result.trials_done << "/" << result.trials_total << " trials, "
+        << conditions.size() << " condition" << (conditions.size() == 1 ? "" : "s") << ", " << slots.size() << " units"
+        << (result.interrupted ? " (interrupted: the completed trials are kept)" : "") << "\n";
+    for (const auto& f : result.files) out << "  " << dir->path(f) << "\n";
+    if (!result.plot_warning.empty()) err << "lida: warning: " << result.plot_warning << "\n";
+    if (result.summary.is_object())
+      for (const auto& [k, v] : result.summary.items()) print_summary_value(out, "", k, v);
+  };
+  if (!distributed) {
+    finish();
+    return result;
+  }
+  try {
+    finish();
+  } catch (...) {
+    send_verdict(std::current_exception(), result);
+    throw;
+  }
+  send_verdict(nullptr, result);
   return result;
+}
+
+int report_experiment_error(const std::exception_ptr& error, const ExperimentRequest& req, std::ostream& err) {
+  if (!error) return 0;
+  const bool quiet = req.mpi && process_rank() != 0;  // rank 0 reports the job's failure
+  try {
+    std::rethrow_exception(error);
+  } catch (const ConfigError& e) {
+    if (!quiet) {
+      err << "lida: configuration error" << (e.diagnostics().size() > 1 ? "s" : "") << ":\n";
+      for (const auto& d : e.diagnostics()) err << "  " << d.format() << "\n";
+    }
+    return 2;
+  } catch (const std::exception& e) {
+    if (!quiet) err << "lida: error: " << e.what() << "\n";
+    return 1;
+  } catch (...) {
+    if (!quiet) err << "lida: error: an exception of unknown type\n";
+    return 1;
+  }
 }
 
 int experiment_main(const ExperimentRequest& req, Registry& registry, std::ostream& out, std::ostream& err) {
   try {
     const ExperimentOutcome r = run_experiment(req, registry, out, err);
     return r.interrupted ? 130 : 0;
-  } catch (const ConfigError& e) {
-    err << "lida: configuration error" << (e.diagnostics().size() > 1 ? "s" : "") << ":\n";
-    for (const auto& d : e.diagnostics()) err << "  " << d.format() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    err << "lida: error: " << e.what() << "\n";
-    return 1;
+  } catch (const std::exception&) {
+    return report_experiment_error(std::current_exception(), req, err);
   }
 }
 

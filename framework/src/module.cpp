@@ -31,7 +31,7 @@ Task* ModuleContext::spawn(std::unique_ptr<Task> task, std::int64_t delay) {
 
 void ModuleContext::cancel(Task* task) { agent_.tasks().cancel(task); }
 
-Environment* ModuleContext::environment() const { return agent_.world(); }
+Environment* ModuleContext::environment() const { return agent_.environment(); }
 
 void ModuleContext::emit(const std::string& kind, const std::function<void(Json&)>& fill) {
   agent_.emit(name_, kind, fill);

@@ -16,6 +16,27 @@
 
 namespace lida {
 
+// What an agent did to its world, in order: trial resets, actuator commands and advances
+// (Agent::record_world). Replayed on another world of the same configuration, the tape drives
+// it through the same motor plant inputs without any cognition (`lida bench paper`). The
+// experimenter's signals (a tone, feedback) are not on it: they reach sensors, not physics.
+struct WorldTape {
+  enum class Op : std::uint8_t { kReset, kCommand, kAdvance };
+  struct Entry {
+    Op op;
+    std::uint32_t index;  // kReset: into resets; kCommand: the actuator
+    double value;         // kCommand: the value
+    bool operator==(const Entry& o) const { return op == o.op && index == o.index && value == o.value; }
+  };
+  std::vector<TrialSettings> resets;
+  std::vector<Entry> entries;
+
+  std::size_t advances() const;
+  void clear() { resets.clear(), entries.clear(); }
+  // Repeats every call on `world` (already configured).
+  void replay(World& world) const;
+};
+
 // One LIDA-style agent: its modules, its tasks, its world and its clock. Nothing is
 // process-wide: several agents can live and run in one process independently.
 //
@@ -53,6 +74,11 @@ class Agent {
   const AgentConfig& config() const { return config_; }
   TaskManager& tasks() { return tasks_; }
   World* world() const { return world_.get(); }
+  // The world as the modules reach it: the body's senses and motor plant (ModuleContext).
+  Environment* environment() { return world_ ? &body_ : nullptr; }
+  // Appends every later reset, actuator command and advance of the world to `tape`
+  // (nullptr: stop recording). The tape must outlive the recording.
+  void record_world(WorldTape* tape) { body_.tape = tape; }
   Module* module(const std::string& name) const;
   const std::vector<Module*>& modules() const { return module_order_; }
   LogHub& logs() { return *logs_; }
@@ -81,6 +107,15 @@ class Agent {
   std::vector<std::shared_ptr<PluginLibrary>> libraries_;  // outlive the objects below
   std::vector<TaskFactory> task_factories_;  // copies: the agent may outlive the registry
   std::unique_ptr<World> world_;
+  // Forwards to world_, writing the commands on the tape while one is recording.
+  struct Body final : Environment {
+    World* world = nullptr;
+    WorldTape* tape = nullptr;
+    const std::vector<Channel>& sensors() const override { return world->sensors(); }
+    const std::vector<Channel>& actuators() const override { return world->actuators(); }
+    void sense(std::vector<double>& out) const override { world->sense(out); }
+    void command(std::size_t index, double value) override;
+  } body_;
   std::vector<std::unique_ptr<Module>> modules_;
   std::vector<Module*> module_order_;
   std::map<std::string, Module*> by_name_;

@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <exception>
 #include <iosfwd>
 #include <optional>
 #include <string>
@@ -165,12 +166,24 @@ struct ExperimentOutcome {
 // not depend on the number of threads), calls the protocol's write_outputs and then its plot
 // script. A failure while running (RuntimeError, I/O) is rethrown after the workers stopped;
 // no result file is then written. Progress goes to `err`.
+//
+// With request.mpi (MPI is started if it is not yet) in a job of several ranks, every rank
+// makes this call with the same request: rank 0 hands out the units one at a time, runs units
+// itself, merges everything and writes every file (the bytes of a single process); the other
+// ranks run the units they get, write and print nothing, and return rank 0's outcome (trials
+// done, interrupted) or throw the failure rank 0 reports (docs/cluster.md).
 ExperimentOutcome run_experiment(const ExperimentRequest& request, Registry& registry, std::ostream& out,
                                  std::ostream& err);
 
 // run_experiment with the command line's exit codes: 0 done, 130 interrupted (the data of the
 // completed trials written), 2 bad configuration (every error printed), 1 runtime failure.
 int experiment_main(const ExperimentRequest& request, Registry& registry, std::ostream& out, std::ostream& err);
+
+// experiment_main's report of a failed run: prints "lida: configuration error…" with every
+// diagnostic (a ConfigError, returns 2) or "lida: error: <what>" (anything else, returns 1).
+// In an MPI job only rank 0 prints: run_experiment rethrows on the other ranks the failure that
+// rank 0 reports, so that every rank exits with the same code.
+int report_experiment_error(const std::exception_ptr& error, const ExperimentRequest& request, std::ostream& err);
 
 // Where plot scripts are looked for: the request's plot_dirs, $LIDA_PLOTS_DIR, the source
 // tree's tools/plots (known at compile time), and share/lida/plots next to the binary.

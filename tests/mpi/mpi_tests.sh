@@ -1,0 +1,230 @@
+#!/usr/bin/env bash
+# The tests of distributed experiment runs (tests/mpi/CMakeLists.txt registers one per case).
+#   mpi_tests.sh CASE
+# Environment: LIDA (the lida binary), LIDA_SOURCE_DIR, WORK (a scratch directory), and for
+# the MPI cases FIXTURE (tests/experiment's fixture plugin), MPIEXEC, MPIEXEC_FLAGS.
+set -euo pipefail
+
+case_name=${1:?usage: mpi_tests.sh CASE}
+mkdir -p "$WORK"
+work=$(mktemp -d "$WORK/$case_name.XXXXXX")
+read -r -a mpi_flags <<< "${MPIEXEC_FLAGS:-}"
+
+fail() {
+  echo "FAILED: $*" >&2
+  exit 1
+}
+
+# Runs the command after `--`, storing its exit code in $code, its stdout and stderr in
+# $work/$1.out and $work/$1.err; never fails itself.
+run() {
+  local name=$1
+  shift 2
+  set +e
+  "$@" > "$work/$name.out" 2> "$work/$name.err" < /dev/null
+  code=$?
+  set -e
+  echo "-- $name: exit $code ($*)"
+}
+
+expect_code() {
+  if [ "$code" -ne "$1" ]; then
+    echo "--- stdout of $2"; cat "$work/$2.out"
+    echo "--- stderr of $2"; cat "$work/$2.err"
+    fail "$2 exited $code, expected $1"
+  fi
+}
+
+# The text must contain the extended regular expression.
+expect_match() {
+  local text=$1 pattern=$2 what=$3
+  if ! [[ $text =~ $pattern ]]; then
+    printf '%s\n' "$text"
+    fail "$what: no match for /$pattern/"
+  fi
+}
+
+# Every file of the two directories has the same bytes, and they hold the same files.
+same_files() {
+  local a=$1 b=$2
+  local la lb
+  la=$(cd "$a" && ls -A)
+  lb=$(cd "$b" && ls -A)
+  [ "$la" = "$lb" ] || fail "$a and $b hold different files: [$la] vs [$lb]"
+  [ -n "$la" ] || fail "$a is empty"
+  local n=0
+  while IFS= read -r f; do
+    cmp "$a/$f" "$b/$f" || fail "$a/$f and $b/$f differ"
+    n=$((n + 1))
+  done <<< "$la"
+  echo "   $n files identical: $(tr '\n' ' ' <<< "$la")"
+}
+
+# What rank 0 prints on stdout is what a single process prints (apart from the output
+# directory), and no rank prints anything else.
+same_stdout() {
+  local mpi=$1 single=$2
+  local a b
+  a=$(sed "s#$work/$mpi/#DIR/#g" "$work/$mpi.out")
+  b=$(sed "s#$work/$single/#DIR/#g" "$work/$single.out")
+  [ "$a" = "$b" ] || { diff <(printf '%s\n' "$a") <(printf '%s\n' "$b") || true; fail "stdout of $mpi differs from $single"; }
+}
+
+# The agent and experiment files of tests/experiment (support.cpp): the hand1d world with the
+# fixture's wrong-mass estimator. $1: the protocol's params, $2: the estimator's params.
+write_tiny() {
+  cat > "$work/agent.yaml" <<EOF
+name: test_hand
+seed: 5
+ticks: {duration_s: 0.01}
+plugins: ['$FIXTURE']
+world:
+  type: hand1d
+modules:
+  - name: sms
+    type: test.hand_estimator
+    params: {$2}
+  - name: memory
+    type: test.trial_counter
+logging: {level: warn}
+EOF
+  cat > "$work/tiny.yaml" <<EOF
+name: tiny
+agent: agent.yaml
+seed: 3
+plots: false
+protocol:
+  type: wolpert1995
+  params: {$1}
+EOF
+}
+
+mpirun_np() {
+  local np=$1
+  shift
+  "$MPIEXEC" "${mpi_flags[@]}" -np "$np" "$@"
+}
+
+case "$case_name" in
+no-mpi)
+  run nompi -- "$LIDA" experiment "$LIDA_SOURCE_DIR/config/experiments/wolpert1995.yaml" --out "$work/out" --mpi
+  expect_code 2 nompi
+  [ "$(cat "$work/nompi.err")" = "lida: --mpi needs a build with -DLIDA_WITH_MPI=ON" ] || fail "message: $(cat "$work/nompi.err")"
+  [ ! -e "$work/out" ] || fail "an output directory was made"
+  ;;
+
+same-bytes)
+  # The Wolpert hand (24 units over 3 conditions), plots included, and the paper's youBot
+  # protocol with fewer blocks and sequences (14 units of different lengths).
+  wolpert=("$LIDA_SOURCE_DIR/config/experiments/wolpert1995.yaml" --set protocol.params.movements=240 --progress none)
+  run w-single -- "$LIDA" experiment "${wolpert[@]}" --threads 1 --out "$work/w-single"
+  expect_code 0 w-single
+  run w-np2 -- mpirun_np 2 "$LIDA" experiment "${wolpert[@]}" --mpi --threads 1 --out "$work/w-np2"
+  expect_code 0 w-np2
+  same_files "$work/w-np2" "$work/w-single"
+  same_stdout w-np2 w-single
+  run w-np3 -- mpirun_np 3 "$LIDA" experiment "${wolpert[@]}" --mpi --threads 2 --out "$work/w-np3"
+  expect_code 0 w-np3
+  same_files "$work/w-np3" "$work/w-single"
+  same_stdout w-np3 w-single
+  # --mpi without mpirun: a job of one rank.
+  run w-alone -- "$LIDA" experiment "${wolpert[@]}" --mpi --threads 2 --out "$work/w-alone"
+  expect_code 0 w-alone
+  same_files "$work/w-alone" "$work/w-single"
+  stderr=$(cat "$work/w-np3.err")
+  if [[ $stderr =~ (^|$'\n')(lida|experiment|progress|finished) ]]; then
+    printf '%s\n' "$stderr"
+    fail "a rank printed on stderr"
+  fi
+
+  paper=("$LIDA_SOURCE_DIR/config/experiments/paper.yaml" --set protocol.params.blocks=2
+         --set protocol.params.sequences=2 --progress none)
+  run p-single -- "$LIDA" experiment "${paper[@]}" --threads 2 --out "$work/p-single"
+  expect_code 0 p-single
+  run p-np2 -- mpirun_np 2 "$LIDA" experiment "${paper[@]}" --mpi --threads 1 --out "$work/p-np2"
+  expect_code 0 p-np2
+  same_files "$work/p-np2" "$work/p-single"
+  same_stdout p-np2 p-single
+  ;;
+
+fail-rank1)
+  # Rank 0 runs slow healthy units (about 40 s of them on one worker); rank 1, started with one
+  # more override, fails in the first trial of its first unit. Rank 0 must learn of it, stop
+  # after its current trial, report rank 1's message and exit 1, and so must rank 1.
+  write_tiny "movements: 128, units: 32, etas: [1.0]" "slow_us: 2000"
+  args=(experiment "$work/tiny.yaml" --mpi --threads 1 --progress none --out "$work/out")
+  start=$(date +%s)
+  run fail -- "$MPIEXEC" "${mpi_flags[@]}" -np 1 "$LIDA" "${args[@]}" \
+    : -np 1 "$LIDA" "${args[@]}" --set agent.modules.sms.params.nan_at_tick=3
+  elapsed=$(( $(date +%s) - start ))
+  expect_code 1 fail
+  err=$(cat "$work/fail.err")
+  expect_match "$err" "lida: error: rank 1: condition 'eta=1', unit [0-9]+, trial 1: hand1d: the force command is not finite \(nan N\) at step 3" "stderr"
+  expect_match "$err" "lida: warning: rank 1 runs a different effective configuration than rank 0" "stderr"
+  errors=$(grep -c "^lida: error:" <<< "$err" || true)
+  [ "$errors" -eq 1 ] || fail "$errors error lines, expected 1"
+  [ "$(cd "$work/out" && ls)" = "effective_config.yaml" ] || fail "result files were written: $(ls "$work/out")"
+  [ "$elapsed" -lt 25 ] || fail "took $elapsed s: rank 0 did not stop its units"
+  echo "   ended after $elapsed s"
+  ;;
+
+fail-all)
+  write_tiny "movements: 8, units: 2" "nan_at_tick: 3"
+  run fail -- mpirun_np 2 "$LIDA" experiment "$work/tiny.yaml" --mpi --threads 2 --progress none --out "$work/out"
+  expect_code 1 fail
+  err=$(cat "$work/fail.err")
+  expect_match "$err" "lida: error: rank [01]: condition 'eta=[^']*', unit [0-9]+, trial 1: hand1d: the force command is not finite \(nan N\) at step 3" "stderr"
+  errors=$(grep -c "^lida: error:" <<< "$err" || true)
+  [ "$errors" -eq 1 ] || fail "$errors error lines, expected 1"
+  [ "$(cd "$work/out" && ls)" = "effective_config.yaml" ] || fail "result files were written: $(ls "$work/out")"
+  ;;
+
+config-error)
+  write_tiny "movements: 8, units: 3" ""
+  run bad -- mpirun_np 2 "$LIDA" experiment "$work/tiny.yaml" --mpi --progress none --out "$work/out"
+  expect_code 2 bad
+  err=$(cat "$work/bad.err")
+  expect_match "$err" "lida: configuration error" "stderr"
+  reports=$(grep -c "^lida: configuration error" <<< "$err" || true)
+  [ "$reports" -eq 1 ] || fail "the error was reported $reports times, expected once"
+  [ ! -e "$work/out" ] || fail "an output directory was made"
+  ;;
+
+interrupt)
+  # SIGINT to rank 0 alone (as a Ctrl-C under a scheduler that signals only the first task).
+  write_tiny "movements: 128, units: 32, etas: [1.0]" "slow_us: 2000"
+  "$MPIEXEC" "${mpi_flags[@]}" -np 2 "$LIDA" experiment "$work/tiny.yaml" --mpi --threads 1 --progress lines \
+    --out "$work/out" > "$work/int.out" 2> "$work/int.err" < /dev/null &
+  launcher=$!
+  rank0=""
+  for _ in $(seq 1 300); do
+    for pid in $(pgrep -P "$launcher" || true); do
+      env_of=$(tr '\0' '\n' < "/proc/$pid/environ" 2> /dev/null || true)
+      if [[ $env_of =~ (^|$'\n')OMPI_COMM_WORLD_RANK=0($'\n'|$) ]]; then rank0=$pid; fi
+    done
+    if [ -n "$rank0" ] && [ -s "$work/int.err" ]; then break; fi
+    sleep 0.1
+  done
+  [ -n "$rank0" ] || { kill "$launcher" || true; fail "rank 0's process not found"; }
+  sleep 3  # some trials done on both ranks
+  kill -INT "$rank0"
+  set +e
+  wait "$launcher"
+  code=$?
+  set -e
+  echo "-- int: exit $code"
+  expect_code 130 int
+  grep -q '"interrupted": true' "$work/out/summary.json" || fail "summary.json does not say interrupted"
+  out=$(cat "$work/int.out")
+  expect_match "$out" "experiment tiny: [0-9]+/128 trials, 1 condition, 32 units \(interrupted" "stdout"
+  rows=$(($(wc -l < "$work/out/trials.csv") - 1))
+  [ "$rows" -gt 0 ] && [ "$rows" -lt 128 ] || fail "trials.csv has $rows rows"
+  echo "   $rows trials kept"
+  ;;
+
+*)
+  fail "unknown case $case_name"
+  ;;
+esac
+echo "passed: $case_name"
+[ -n "${KEEP:-}" ] || rm -rf "$work"
