@@ -13,6 +13,8 @@
 
 #include <lida/sweep.hpp>
 
+#include <lida/distributed.hpp>
+
 #include "support.hpp"
 
 using Catch::Matchers::Contains;
@@ -471,10 +473,12 @@ TEST_CASE("lida sweep on the command line: exit codes, plots and their warnings"
   CHECK_THAT(r.err, Contains("--out is required"));
   r = run_sweep_cli("'" + dir + "/s.yaml' --out x --threads 0");
   CHECK(r.code == 2);
-  r = run_sweep_cli("'" + dir + "/s.yaml' --out '" + dir + "/mpi' --mpi");
-  CHECK(r.code == 2);
-  CHECK_THAT(r.err, Contains("--mpi: this lida was built without MPI"));
-  CHECK_FALSE(exists(dir + "/mpi"));
+  if (!lida::mpi_built()) {  // with MPI, --mpi is a run of one rank (tests/mpi)
+    r = run_sweep_cli("'" + dir + "/s.yaml' --out '" + dir + "/mpi' --mpi");
+    CHECK(r.code == 2);
+    CHECK_THAT(r.err, Contains("--mpi: this lida was built without MPI"));
+    CHECK_FALSE(exists(dir + "/mpi"));
+  }
 
   // No Python: a warning, the data kept, exit 0.
   r = run_sweep_cli("'" + dir + "/s.yaml' --out '" + dir + "/nopy' --threads 2 --progress lines",
