@@ -242,9 +242,14 @@ void Agent::emit(const std::string& module, const std::string& kind, const std::
   if (kind == config_.ticks.cycle_event) ++clock_.cycle;
   if (!waiting_for_.empty() && kind == waiting_for_) event_hit_ = true;
   if (sinks_.empty()) return;
+  bool wanted = false;
+  for (const EventSink* s : sinks_) wanted = wanted || s->wants(kind);
+  if (!wanted) return;
   Event e{clock_.tick, clock_.cycle, module, kind, Json::object()};
   if (fill) fill(e.data);
-  for (EventSink* s : sinks_) s->on_event(e);
+  for (EventSink* s : sinks_) {
+    if (s->wants(kind)) s->on_event(e);
+  }
 }
 
 std::string Agent::summary() const {

@@ -75,7 +75,8 @@ double AttentionModule::try_form(const AttentionCodelet& c) {
   if (co.activation < min_activation_ || co.activation <= 0.0) return -1.0;
   co.codelet = c.name();
   co.formed_tick = ctx().tick();
-  ctx().log().debug("coalition formed by {}: {} (activation {:.4f})", c.name(), co.content.summary(), co.activation);
+  if (ctx().log().enabled(spdlog::level::debug))
+    ctx().log().debug("coalition formed by {}: {} (activation {:.4f})", c.name(), co.content.summary(), co.activation);
   ctx().emit("coalition", [&](Json& d) {
     d["codelet"] = co.codelet;
     d["activation"] = co.activation;

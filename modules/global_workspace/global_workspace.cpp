@@ -101,8 +101,9 @@ void GlobalWorkspaceModule::broadcast(const std::string& trigger) {
     d["activation"] = w.activation;
     for (const auto& n : w.content.nodes()) d["content"][n.label] = n.act.activation();
   });
-  ctx().log().debug("broadcast #{} ({} trigger): winner from {} with activation {:.4f}: {}", broadcasts_, trigger,
-                    w.codelet, w.activation, w.content.summary());
+  if (ctx().log().enabled(spdlog::level::debug))
+    ctx().log().debug("broadcast #{} ({} trigger): winner from {} with activation {:.4f}: {}", broadcasts_, trigger,
+                      w.codelet, w.activation, w.content.summary());
   for (BroadcastListener* l : listeners_) l->receive_broadcast(w);
 }
 

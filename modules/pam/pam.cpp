@@ -171,7 +171,7 @@ void PerceptualAssociativeMemory::propagate() {
       c.incentive_salience = n.incentive_salience;
     }
   if (percept.empty()) return;
-  ctx().log().debug("percept: {}", percept.summary());
+  if (ctx().log().enabled(spdlog::level::debug)) ctx().log().debug("percept: {}", percept.summary());
   ctx().emit("percept", [&](Json& d) {
     for (const auto& n : percept.nodes()) d["nodes"][n.label] = n.act.activation();
   });

@@ -116,9 +116,11 @@ void WorkspaceModule::update_csm() {
     n.act.set_removal_threshold(removal_);
   }
   if (entered.empty()) return;
-  std::string list;
-  for (const auto& e : entered) list += (list.empty() ? "" : ", ") + e;
-  ctx().log().debug("percepts entering the CSM: {}; CSM now {}", list, csm_.summary());
+  if (ctx().log().enabled(spdlog::level::debug)) {
+    std::string list;
+    for (const auto& e : entered) list += (list.empty() ? "" : ", ") + e;
+    ctx().log().debug("percepts entering the CSM: {}; CSM now {}", list, csm_.summary());
+  }
   ctx().emit("csm_update", [&](Json& d) {
     d["entered"] = entered;
     for (const auto& n : csm_.nodes()) d["csm"][n.label] = n.act.activation();

@@ -175,6 +175,37 @@ TEST_CASE("events carry the tick and the cycle, which the cycle event advances",
   CHECK(sink.events.front().kind == "start");
 }
 
+TEST_CASE("a sink gets only the event kinds it wants, with the same data", "[agent]") {
+  struct Collect : lida::EventSink {
+    std::vector<lida::Event> events;
+    void on_event(const lida::Event& e) override { events.push_back(e); }
+  } all;
+  struct Decisions : Collect {
+    bool wants(const std::string& kind) const override { return kind == "decision"; }
+  } decisions;
+  auto reg = lida::test::demo_registry();
+  auto cfg = demo_config(reg);
+  lida::Agent agent(cfg, reg);
+  agent.add_sink(&decisions);
+  agent.add_sink(&all);
+  agent.run_ticks(30);
+  std::vector<std::string> expected;
+  for (const auto& e : all.events)
+    if (e.kind == "decision") expected.push_back(std::to_string(e.tick) + " " + e.data.dump());
+  std::vector<std::string> got;
+  for (const auto& e : decisions.events) got.push_back(std::to_string(e.tick) + " " + e.data.dump());
+  CHECK(expected.size() == 3);
+  CHECK(got == expected);
+  CHECK(all.events.size() > decisions.events.size());
+  // Alone, the filtering sink still sees the decisions, and the cycle count does not depend on sinks.
+  lida::Agent alone(cfg, reg);
+  Decisions only;
+  alone.add_sink(&only);
+  alone.run_ticks(30);
+  REQUIRE(only.events.size() == 3);
+  CHECK(only.events.back().cycle == 3);
+}
+
 TEST_CASE("modules spawn codelets that the agent's task manager runs", "[agent]") {
   auto reg = test_registry();
   auto cfg = lida::parse_agent_config("modules:\n  - name: s\n    type: test.spawner\n", "spawn.yaml", {}, reg);

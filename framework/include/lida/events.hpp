@@ -26,6 +26,12 @@ class EventSink {
  public:
   virtual ~EventSink() = default;
   virtual void on_event(const Event& e) = 0;
+  /// Whether this sink reads events of `kind`. The agent builds an event's data only
+  /// when some sink wants its kind; the default takes every kind.
+  virtual bool wants(const std::string& kind) const {
+    (void)kind;
+    return true;
+  }
 };
 
 // Writes one JSON object per event: {"tick":…,"cycle":…,"module":…,"event":…,"data":{…}}.

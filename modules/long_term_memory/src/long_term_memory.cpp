@@ -117,7 +117,7 @@ void LongTermMemoryModule::clear() {
     order_.push_back(name);
     values_[name] = v;
   }
-  ctx().log().debug("cleared: {}", summary());
+  if (ctx().log().enabled(spdlog::level::debug)) ctx().log().debug("cleared: {}", summary());
   ctx().emit("ltm_clear", [&](Json& d) {
     for (const auto& [name, v] : declared_) d[name] = v;
   });

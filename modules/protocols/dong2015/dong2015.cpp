@@ -49,6 +49,8 @@ class LiftSink final : public EventSink {
   LiftSink(const World& world, std::string field, std::string truth)
       : world_(world), field_(std::move(field)), truth_(std::move(truth)) {}
 
+  bool wants(const std::string& kind) const override { return kind == "trial_eta" || kind == "estimate"; }
+
   void on_event(const Event& e) override {
     if (e.kind == "trial_eta") {
       if (!trial_eta_) trial_eta_ = e.data;

@@ -25,6 +25,8 @@ class EstimateSink final : public EventSink {
   EstimateSink(const World& world, std::string kind, std::string field, std::string truth)
       : world_(world), kind_(std::move(kind)), field_(std::move(field)), truth_(std::move(truth)) {}
 
+  bool wants(const std::string& kind) const override { return kind == kind_; }
+
   void on_event(const Event& e) override {
     if (e.kind != kind_) return;
     auto it = e.data.find(field_);

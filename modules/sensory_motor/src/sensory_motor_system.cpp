@@ -159,7 +159,8 @@ void SensoryMotorSystem::control_step() {
     if (held_.is_set(i)) env_->command(i, held_.value(i));
   if (!(held_ == last_sent_)) {
     last_sent_ = held_;
-    ctx().log().debug("motor command {}", commands_text(held_));
+    // The argument is built only if it is logged: this runs on every tick the command changes.
+    if (ctx().log().enabled(spdlog::level::debug)) ctx().log().debug("motor command {}", commands_text(held_));
     ctx().emit("motor_command", [&](Json& d) {
       for (std::size_t i = 0; i < held_.size(); ++i)
         if (held_.is_set(i)) d[env_->actuators()[i].name] = held_.value(i);
