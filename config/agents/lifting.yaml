@@ -18,9 +18,12 @@ world:
   type: youbot
   params:
     tone_tick: 330                     # a stand-alone run sounds the tone itself (experiments: never)
-    # 20 sequential-impulse iterations instead of the world's default 50: the grasp still holds
-    # (slip 0.17 mm for 0.3 kg, `lida world probe`) at 2.5 x the speed (docs/performance.md).
-    solver_iterations: 20
+    # The arm joints' Coulomb friction as an applied torque instead of a solver row per joint,
+    # and 15 sequential-impulse iterations instead of the world's default 50: the grasp still
+    # holds (slip 0.41 mm for 0.3 kg, `lida world probe`) at 3.2 x the speed
+    # (docs/performance.md, docs/youbot_world.md "Joint friction").
+    joint_friction: explicit
+    solver_iterations: 15
     object: {mass: 0.3}                # heavier than the agent believes (0.2 kg)
 
 modules:

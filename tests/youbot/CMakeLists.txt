@@ -7,6 +7,7 @@ add_executable(lida_youbot_tests
   test_determinism.cpp
   test_faults.cpp
   test_grasp.cpp
+  test_joint_friction.cpp
   test_kinematics.cpp
   test_limits.cpp
   test_sensors.cpp

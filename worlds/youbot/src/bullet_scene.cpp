@@ -10,6 +10,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace lida::youbot::detail {
@@ -192,13 +193,17 @@ BulletScene::BulletScene(const ArmModel& model, const WorldConfig& config, const
 
   // One motor per joint. It is the velocity servo in Velocity mode and the
   // Coulomb joint friction (zero target velocity, impulse ≤ friction × dt)
-  // otherwise; YoubotWorld re-targets it every step.
+  // otherwise; YoubotWorld re-targets it every step. With JointFriction::Explicit
+  // an arm joint's motor joins the solve only while it is a velocity servo.
   for (int d = 0; d < model.num_dofs(); ++d) {
     const JointSpec& joint = model.dof_joint(d);
     const int link = dof_link[static_cast<std::size_t>(d)];
     auto motor = std::make_unique<btMultiBodyJointMotor>(arm.get(), link, 0.0, joint.friction * dt);
+    const bool finger = std::find(finger_dofs.begin(), finger_dofs.end(), d) != finger_dofs.end();
+    const bool active = finger || config.physics.joint_friction == JointFriction::Constraint;
     motors.push_back(motor.get());
-    world->addMultiBodyConstraint(motor.get());
+    motor_active_.push_back(active ? 1 : 0);
+    if (active) world->addMultiBodyConstraint(motor.get());
     constraints.push_back(std::move(motor));
     if (joint.has_limits()) {
       auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(arm.get(), link, joint.lower, joint.upper);
@@ -259,7 +264,13 @@ BulletScene::~BulletScene() {
   // Everything must leave the world before it is destroyed: btCollisionWorld
   // touches its objects' broadphase proxies on removal and destruction.
   detach_object();
-  for (auto& constraint : constraints) world->removeMultiBodyConstraint(constraint.get());
+  for (auto& constraint : constraints) {
+    bool in_world = true;
+    for (std::size_t d = 0; d < motors.size(); ++d) {
+      if (motors[d] == constraint.get()) in_world = motor_active_[d] != 0;
+    }
+    if (in_world) world->removeMultiBodyConstraint(constraint.get());
+  }
   world->removeRigidBody(object.get());
   world->removeRigidBody(table.get());
   for (auto& collider : colliders) world->removeCollisionObject(collider.get());
@@ -281,6 +292,18 @@ std::vector<btTransform> BulletScene::body_frames() const {
   }
   for (std::size_t i = 0; i < frames.size(); ++i) frames[i] = btTransform(world_to_local[i].inverse(), origin[i]);
   return frames;
+}
+
+void BulletScene::set_motor_active(int dof, bool active) {
+  char& state = motor_active_[static_cast<std::size_t>(dof)];
+  if ((state != 0) == active) return;
+  state = active ? 1 : 0;
+  btMultiBodyJointMotor* motor = motors[static_cast<std::size_t>(dof)];
+  if (active) {
+    world->addMultiBodyConstraint(motor);
+  } else {
+    world->removeMultiBodyConstraint(motor);
+  }
 }
 
 void BulletScene::attach_object(int body) {

@@ -51,6 +51,12 @@ struct BulletScene {
   void detach_object();
   bool object_attached() const { return static_cast<bool>(grasp); }
 
+  /// Puts the joint motor of `dof` into the solve or takes it out (no-op if it
+  /// already is). With JointFriction::Explicit a motor is in the solve only while
+  /// it is a velocity servo; re-entering puts it last in the constraint order.
+  void set_motor_active(int dof, bool active);
+  bool motor_active(int dof) const { return motor_active_[static_cast<std::size_t>(dof)] != 0; }
+
   std::unique_ptr<btDefaultCollisionConfiguration> collision_config;
   std::unique_ptr<btCollisionDispatcher> dispatcher;
   std::unique_ptr<btBroadphaseInterface> broadphase;
@@ -72,6 +78,9 @@ struct BulletScene {
   std::vector<int> dof_link;                    ///< per model dof: Bullet link index
   std::vector<int> finger_bodies;               ///< per finger: Bullet link index
   double table_top_z = 0.0;
+
+ private:
+  std::vector<char> motor_active_;  ///< per model dof: the motor is in the world
 };
 
 }  // namespace lida::youbot::detail

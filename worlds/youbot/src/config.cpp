@@ -51,6 +51,13 @@ class Checker {
 
 std::string WorldConfig::default_urdf_path() { return LIDA_YOUBOT_DEFAULT_URDF; }
 
+double joint_friction_speed(double friction, double kd) { return friction / kd; }
+
+double explicit_joint_friction(double friction, double speed, double qd) {
+  if (friction == 0.0) return 0.0;
+  return -friction * std::clamp(qd / speed, -1.0, 1.0);
+}
+
 std::vector<std::string> validate(const WorldConfig& c) {
   std::vector<std::string> errors;
   Checker check(errors);

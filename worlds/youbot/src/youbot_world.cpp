@@ -67,6 +67,13 @@ SimulationFault::SimulationFault(std::uint64_t tick, const std::string& what)
 
 YoubotWorld::YoubotWorld(WorldConfig config)
     : config_(std::move(config)), kinematics_(load_validated(config_), config_) {
+  const ArmModel& model = kinematics_.model();
+  friction_speed_.assign(static_cast<std::size_t>(model.num_dofs()), 1.0);
+  const std::vector<int>& arm_dofs = kinematics_.arm_dofs();
+  for (std::size_t k = 0; k < arm_dofs.size(); ++k) {
+    friction_speed_[static_cast<std::size_t>(arm_dofs[k])] =
+        joint_friction_speed(model.dof_joint(arm_dofs[k]).friction, config_.servo.kd[k]);
+  }
   reset(config_.seed);
 }
 
@@ -298,6 +305,7 @@ void YoubotWorld::physics_substep() {
     gravity_torque = Eigen::VectorXd::Zero(model.num_dofs());
   }
 
+  const bool explicit_friction = config_.physics.joint_friction == JointFriction::Explicit;
   const std::vector<int>& arm_dofs = kinematics_.arm_dofs();
   for (std::size_t k = 0; k < arm_dofs.size(); ++k) {
     const int d = arm_dofs[k];
@@ -310,6 +318,13 @@ void YoubotWorld::physics_substep() {
     const double tau_max = std::min(cmd.torque_limit, joint.effort);
     const double v_max = joint.velocity;
     double tau = 0.0;
+    // Velocity mode: the motor is the servo. Otherwise it is the constraint friction, or
+    // leaves the solve for an applied friction torque.
+    scene_->set_motor_active(d, cmd.mode == JointMode::Velocity || !explicit_friction);
+    const double friction =
+        explicit_friction && cmd.mode != JointMode::Velocity
+            ? explicit_joint_friction(joint.friction, friction_speed_[static_cast<std::size_t>(d)], qd)
+            : 0.0;
     switch (cmd.mode) {
       case JointMode::Position: {
         const double kp = config_.servo.kp[k];
@@ -335,7 +350,7 @@ void YoubotWorld::physics_substep() {
         break;
     }
     last_torques_[k] = tau;
-    arm.addJointTorque(link, tau - joint.damping * qd);
+    arm.addJointTorque(link, tau + friction - joint.damping * qd);
   }
   apply_gripper();
   if (config_.gripper.fixed_constraint_grasp) update_fixed_grasp();
@@ -430,10 +445,11 @@ void YoubotWorld::update_fixed_grasp() {
 void YoubotWorld::check_faults(int substep) {
   const ArmModel& model = kinematics_.model();
   const std::uint64_t tick = tick_ + 1;
-  const double t = static_cast<double>(physics_steps_) * config_.physics.dt;
-  const std::string where = "t = " + fmt(t) + " s, physics step " + std::to_string(substep + 1) + " of " +
-                            std::to_string(config_.physics.substeps_per_tick) + ": ";
   const auto fault = [&](const std::string& what) {
+    // Formatted only on a fault: this runs after every physics step.
+    const double t = static_cast<double>(physics_steps_) * config_.physics.dt;
+    const std::string where = "t = " + fmt(t) + " s, physics step " + std::to_string(substep + 1) + " of " +
+                              std::to_string(config_.physics.substeps_per_tick) + ": ";
     fault_message_ = where + what;
     throw SimulationFault(tick, where + what);
   };
@@ -446,7 +462,7 @@ void YoubotWorld::check_faults(int substep) {
       fault("non-finite state: joint '" + joint.name + "' position " + fmt(q) + ", velocity " + fmt(qd));
     }
     const bool finger = std::find(fingers.begin(), fingers.end(), d) != fingers.end();
-    const std::string unit = joint.type == JointType::Prismatic ? " m/s" : " rad/s";
+    const char* unit = joint.type == JointType::Prismatic ? " m/s" : " rad/s";
     if (finger) {
       if (std::abs(qd) > config_.faults.max_finger_speed) {
         fault("finger joint '" + joint.name + "' moves at " + fmt(qd, 3) + unit + ", beyond the bound " +

@@ -55,6 +55,8 @@ class ConfigReader {
     c.physics.substeps_per_tick = static_cast<int>(p_.get_int("substeps_per_tick"));
     c.physics.solver_iterations = static_cast<int>(p_.get_int("solver_iterations"));
     c.physics.solver_residual_threshold = p_.get_double("solver_residual_threshold");
+    c.physics.joint_friction =
+        p_.get_string("joint_friction") == "explicit" ? JointFriction::Explicit : JointFriction::Constraint;
     vec3_param("gravity", c.physics.gravity);
     pose_param("arm_base", c.arm_base);
     c.tip_link = p_.get_string("tip_link");
@@ -363,6 +365,10 @@ Manifest YoubotLidaWorld::manifest() {
       .param_double("solver_residual_threshold", d.physics.solver_residual_threshold, 0.0, 1.0,
                     "the solver stops early once an iteration's squared impulse change falls to this (0: never)",
                     "N^2 s^2")
+      .param_choice("joint_friction", "constraint", {"constraint", "explicit"},
+                    "the URDF's Coulomb friction f of the arm joints: constraint (a solver row per joint, |impulse| "
+                    "<= f dt, exact stiction) or explicit (an applied torque -f clamp(qdot / v_s, -1, 1), v_s = f / "
+                    "servo kd, no solver row); the fingers always use the constraint")
       .param_doubles("gravity", std::vector<double>(d.physics.gravity.begin(), d.physics.gravity.end()), -100.0,
                      100.0, "gravity vector (x, y, z), world z up", "m/s^2")
       .param_yaml("arm_base", false,

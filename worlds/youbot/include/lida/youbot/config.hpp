@@ -17,6 +17,26 @@ struct PoseConfig {
   Vec3 rpy{0.0, 0.0, 0.0};
 };
 
+/// How the URDF's Coulomb friction f (<dynamics friction>) of the arm joints enters
+/// the dynamics (docs/youbot_world.md, "Joint friction"). The fingers always use the
+/// constraint: their stiction is what keeps a squeezing pad from creeping back.
+enum class JointFriction {
+  /// A Bullet velocity motor per joint with target 0 and |impulse| ≤ f·dt: exact
+  /// Coulomb friction with stiction, one more solver row per joint and step.
+  Constraint,
+  /// An applied torque τ_f = -f·clamp(q̇ / v_s, -1, 1) with no solver row: Coulomb
+  /// friction above the regularisation speed v_s, viscous below it. In velocity mode
+  /// the joint's motor is the servo, as with Constraint.
+  Explicit,
+};
+
+/// v_s of JointFriction::Explicit for an arm joint: f / K_d, so that below v_s the
+/// friction's slope equals the damping K_d of the joint's position servo (which the
+/// step is already stable for); the joint's friction stays within f everywhere.
+double joint_friction_speed(double friction, double kd);
+/// τ_f = -f·clamp(q̇ / v_s, -1, 1); 0 when f is 0.
+double explicit_joint_friction(double friction, double speed, double qd);
+
 struct PhysicsConfig {
   double dt = 1.0 / 240.0;          ///< s; one Bullet step, must be in (0, 1/240]
   int substeps_per_tick = 4;        ///< physics steps per agent tick
@@ -24,6 +44,7 @@ struct PhysicsConfig {
   /// The solver stops before solver_iterations once the squared impulse change of an
   /// iteration falls to this (N² s²); 0: always all iterations.
   double solver_residual_threshold = 0.0;
+  JointFriction joint_friction = JointFriction::Constraint;
   Vec3 gravity{0.0, 0.0, -9.81};    ///< m/s²
 };
 

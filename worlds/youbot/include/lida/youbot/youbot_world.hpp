@@ -220,6 +220,8 @@ class YoubotWorld {
   std::mt19937_64 rng_;
   std::string fault_message_;
   Eigen::VectorXd q_scratch_;
+  /// Per model dof: v_s of JointFriction::Explicit (config.hpp).
+  std::vector<double> friction_speed_;
   std::vector<bool> finger_touching_;  ///< per finger, after the last physics step
   /// After restore_state() until the next advance(): the saved contacts and
   /// pad forces, reported instead of Bullet's (still empty) contact manifolds.
