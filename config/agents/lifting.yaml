@@ -20,8 +20,8 @@ world:
     tone_tick: 330                     # a stand-alone run sounds the tone itself (experiments: never)
     # The arm joints' Coulomb friction as an applied torque instead of a solver row per joint,
     # and 15 sequential-impulse iterations instead of the world's default 50: the grasp still
-    # holds (slip 0.41 mm for 0.3 kg, `lida world probe`) at 3.2 x the speed
-    # (docs/performance.md, docs/youbot_world.md "Joint friction").
+    # holds (slip 0.43 mm for 0.3 kg, `lida world probe`) and every paper check passes, at
+    # a fraction of the cost (docs/performance.md, docs/youbot_world.md "Joint friction").
     joint_friction: explicit
     solver_iterations: 15
     object: {mass: 0.3}                # heavier than the agent believes (0.2 kg)
