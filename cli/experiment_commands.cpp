@@ -31,13 +31,6 @@ struct ExperimentOptions {
   std::string progress = "auto";
 };
 
-ProgressMode progress_mode(const std::string& choice, std::ostream& err) {
-  if (choice == "bar") return ProgressMode::kBar;
-  if (choice == "lines") return ProgressMode::kLines;
-  if (choice == "none") return ProgressMode::kNone;
-  // auto: a bar on a terminal, plain lines otherwise.
-  return &err == &std::cerr && ::isatty(STDERR_FILENO) ? ProgressMode::kBar : ProgressMode::kLines;
-}
 
 int run_experiment_command(const ExperimentOptions& o, std::ostream& out, std::ostream& err) {
   if (o.mpi) {
@@ -71,6 +64,14 @@ int run_experiment_command(const ExperimentOptions& o, std::ostream& out, std::o
 }
 
 }  // namespace
+
+ProgressMode progress_mode(const std::string& choice, std::ostream& err) {
+  if (choice == "bar") return ProgressMode::kBar;
+  if (choice == "lines") return ProgressMode::kLines;
+  if (choice == "none") return ProgressMode::kNone;
+  // auto: a bar on a terminal, plain lines otherwise.
+  return &err == &std::cerr && ::isatty(STDERR_FILENO) ? ProgressMode::kBar : ProgressMode::kLines;
+}
 
 void add_experiment_commands(CLI::App& app, CommandSet& set) {
   auto o = std::make_shared<ExperimentOptions>();

@@ -1,6 +1,7 @@
 #include "sweep_commands.hpp"
 
-#include <unistd.h>
+#include "experiment_commands.hpp"
+
 
 #include <atomic>
 #include <csignal>
@@ -31,13 +32,6 @@ struct SweepOptions {
   std::string progress = "auto";
 };
 
-ProgressMode progress_mode(const std::string& choice, std::ostream& err) {
-  if (choice == "bar") return ProgressMode::kBar;
-  if (choice == "lines") return ProgressMode::kLines;
-  if (choice == "none") return ProgressMode::kNone;
-  // auto: a bar on a terminal, plain lines otherwise.
-  return &err == &std::cerr && ::isatty(STDERR_FILENO) ? ProgressMode::kBar : ProgressMode::kLines;
-}
 
 int run_sweep_command(const SweepOptions& o, std::ostream& out, std::ostream& err) {
   // Before anything else, on the main thread: only this thread will talk to the other ranks.

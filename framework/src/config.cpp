@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "lida/plugin.hpp"
+#include "yaml_source.hpp"
 
 namespace fs = std::filesystem;
 
@@ -16,40 +17,7 @@ namespace lida {
 namespace {
 
 // Where errors go, and which key paths came from --set rather than from the file.
-struct Ctx {
-  std::string file;
-  Diagnostics& diag;
-  std::vector<std::pair<std::string, std::string>> overridden;  // canonical path → "--set …"
-
-  const std::string* override_for(const std::string& path) const {
-    for (const auto& [p, text] : overridden) {
-      if (path == p) return &text;
-      if (path.size() > p.size() && path.compare(0, p.size(), p) == 0 && (path[p.size()] == '.' || path[p.size()] == '['))
-        return &text;
-    }
-    return nullptr;
-  }
-
-  SourceMark mark(const YAML::Node& n, const std::string& path) const {
-    SourceMark m{file, 0, 0, path};
-    if (const std::string* o = override_for(path)) {
-      m.file = "--set " + *o;
-    } else if (n.IsDefined() && n.Mark().line >= 0) {
-      m.line = n.Mark().line + 1;
-      m.column = n.Mark().column + 1;
-    }
-    return m;
-  }
-
-  void error(const YAML::Node& n, const std::string& path, const std::string& msg) const {
-    SourceMark m = mark(n, path);
-    diag.add(Diagnostic{m.file, m.line, m.column, path, msg});
-  }
-  void error_at(const SourceMark& m, const std::string& msg) const {
-    diag.add(Diagnostic{m.file, m.line, m.column, m.path, msg});
-  }
-};
-
+using Ctx = detail::YamlSource;
 
 std::string join_path(const std::string& base, const std::string& key) { return base.empty() ? key : base + "." + key; }
 
@@ -123,14 +91,7 @@ class MapReader {
   std::vector<std::string> known_;
 };
 
-bool read_string(const Ctx& ctx, const YAML::Node& n, const std::string& path, std::string& out) {
-  if (!n.IsScalar()) {
-    ctx.error(n, path, "expected a string, got " + describe_node(n));
-    return false;
-  }
-  out = n.Scalar();
-  return true;
-}
+using detail::read_string;
 
 bool read_int(const Ctx& ctx, const YAML::Node& n, const std::string& path, std::int64_t min, std::int64_t max,
               std::int64_t& out) {

@@ -1,9 +1,7 @@
 #include "lida/experiment.hpp"
 
 #include <fcntl.h>
-#include <spawn.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -33,8 +31,7 @@
 #include "lida/agent.hpp"
 #include "lida/cognition.hpp"
 #include "lida/distributed.hpp"
-
-extern char** environ;
+#include "yaml_source.hpp"
 
 namespace lida {
 namespace fs = std::filesystem;
@@ -44,84 +41,11 @@ namespace {
 // ---------------------------------------------------------------------------------------------
 // Reading the experiment file
 
-// Where a diagnostic points: the file position of a node, or the override that set it.
-struct Reader {
-  std::string file;
-  Diagnostics& diag;
-  std::vector<std::pair<std::string, std::string>> overridden;  // canonical path → override text
-
-  const std::string* override_for(const std::string& path) const {
-    for (const auto& [p, text] : overridden) {
-      if (path == p) return &text;
-      if (path.size() > p.size() && path.compare(0, p.size(), p) == 0 && (path[p.size()] == '.' || path[p.size()] == '['))
-        return &text;
-    }
-    return nullptr;
-  }
-  SourceMark mark(const YAML::Node& n, const std::string& path) const {
-    SourceMark m{file, 0, 0, path};
-    if (const std::string* o = override_for(path)) {
-      m.file = "--set " + *o;
-    } else if (n.IsDefined() && n.Mark().line >= 0) {
-      m.line = n.Mark().line + 1;
-      m.column = n.Mark().column + 1;
-    }
-    return m;
-  }
-  void error(const YAML::Node& n, const std::string& path, const std::string& msg) const {
-    const SourceMark m = mark(n, path);
-    diag.add(Diagnostic{m.file, m.line, m.column, path, msg});
-  }
-};
-
-bool read_string(const Reader& r, const YAML::Node& n, const std::string& path, std::string& out) {
-  if (!n.IsScalar()) {
-    r.error(n, path, "expected a string, got " + describe_node(n));
-    return false;
-  }
-  out = n.Scalar();
-  return true;
-}
-
-bool read_bool(const Reader& r, const YAML::Node& n, const std::string& path, bool& out) {
-  const std::string s = n.IsScalar() ? n.Scalar() : std::string();
-  if (s == "true" || s == "True" || s == "TRUE" || s == "yes" || s == "on") return out = true, true;
-  if (s == "false" || s == "False" || s == "FALSE" || s == "no" || s == "off") return out = false, true;
-  r.error(n, path, "expected true or false, got " + describe_node(n));
-  return false;
-}
-
-bool read_seed(const Reader& r, const YAML::Node& n, const std::string& path, std::uint64_t& out) {
-  std::uint64_t v = 0;
-  const std::string s = n.IsScalar() ? n.Scalar() : std::string();
-  const char* b = s.data();
-  const char* e = s.data() + s.size();
-  if (b != e && *b == '+') ++b;
-  auto res = std::from_chars(b, e, v);
-  if (s.empty() || res.ec != std::errc() || res.ptr != e || b == e || v > static_cast<std::uint64_t>(INT64_MAX)) {
-    r.error(n, path, "expected an integer in [0, " + std::to_string(INT64_MAX) + "], got " + describe_node(n));
-    return false;
-  }
-  out = v;
-  return true;
-}
-
-void unknown_keys(const Reader& r, const YAML::Node& map, const std::string& base, const std::vector<std::string>& known) {
-  if (!map.IsMap()) return;
-  for (auto it = map.begin(); it != map.end(); ++it) {
-    const std::string key = it->first.Scalar();
-    if (std::find(known.begin(), known.end(), key) != known.end()) continue;
-    std::string msg = "unknown key '" + key + "'";
-    const std::string hint = did_you_mean(key, known);
-    if (!hint.empty()) {
-      msg += " (" + hint + ")";
-    } else {
-      msg += "; expected one of:";
-      for (const auto& k : known) msg += " " + k;
-    }
-    r.error(it->first, base.empty() ? key : base + "." + key, msg);
-  }
-}
+using Reader = detail::YamlSource;
+using detail::read_bool;
+using detail::read_seed;
+using detail::read_string;
+using detail::unknown_keys;
 
 ExperimentSpec parse_root(YAML::Node root, const std::string& file, const SplitOverrides& ov, const Registry& registry) {
   Diagnostics diag;
@@ -438,20 +362,7 @@ fs::path source_dir() {
 #endif
 }
 
-// Runs `argv` and waits; returns the exit code, or -1 if it could not start.
-int spawn_and_wait(const std::vector<std::string>& argv) {
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, args[0], nullptr, nullptr, args.data(), environ) != 0) return -1;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return -1;
-  }
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-}
+using detail::spawn_and_wait;
 
 // The exit code tools/plots scripts use when matplotlib cannot be imported.
 constexpr int kPlotMissingMatplotlib = 3;

@@ -1,7 +1,5 @@
 #include "lida/sweep.hpp"
 
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -20,8 +18,7 @@
 #include "lida/config.hpp"
 #include "lida/distributed.hpp"
 #include "lida/protocol.hpp"
-
-extern char** environ;
+#include "yaml_source.hpp"
 
 namespace lida {
 namespace fs = std::filesystem;
@@ -36,64 +33,10 @@ const std::vector<std::string> kPlotKeys{"x", "y"};
 // More points than this is almost certainly a mistake in the grid (and each is validated).
 constexpr std::size_t kMaxPoints = 100000;
 
-struct Reader {
-  std::string file;
-  Diagnostics& diag;
-
-  SourceMark mark(const YAML::Node& n, const std::string& path) const {
-    SourceMark m{file, 0, 0, path};
-    if (n.IsDefined() && n.Mark().line >= 0) {
-      m.line = n.Mark().line + 1;
-      m.column = n.Mark().column + 1;
-    }
-    return m;
-  }
-  void error(const YAML::Node& n, const std::string& path, const std::string& msg) const {
-    const SourceMark m = mark(n, path);
-    diag.add(Diagnostic{m.file, m.line, m.column, path, msg});
-  }
-};
-
-bool read_string(const Reader& r, const YAML::Node& n, const std::string& path, std::string& out) {
-  if (!n.IsScalar()) {
-    r.error(n, path, "expected a string, got " + describe_node(n));
-    return false;
-  }
-  out = n.Scalar();
-  return true;
-}
-
-bool read_seed(const Reader& r, const YAML::Node& n, const std::string& path, std::uint64_t& out) {
-  std::uint64_t v = 0;
-  const std::string s = n.IsScalar() ? n.Scalar() : std::string();
-  const char* b = s.data();
-  const char* e = s.data() + s.size();
-  if (b != e && *b == '+') ++b;
-  auto res = std::from_chars(b, e, v);
-  if (s.empty() || res.ec != std::errc() || res.ptr != e || b == e || v > static_cast<std::uint64_t>(INT64_MAX)) {
-    r.error(n, path, "expected an integer in [0, " + std::to_string(INT64_MAX) + "], got " + describe_node(n));
-    return false;
-  }
-  out = v;
-  return true;
-}
-
-void unknown_keys(const Reader& r, const YAML::Node& map, const std::string& base, const std::vector<std::string>& known) {
-  if (!map.IsMap()) return;
-  for (auto it = map.begin(); it != map.end(); ++it) {
-    const std::string key = it->first.Scalar();
-    if (std::find(known.begin(), known.end(), key) != known.end()) continue;
-    std::string msg = "unknown key '" + key + "'";
-    const std::string hint = did_you_mean(key, known);
-    if (!hint.empty()) {
-      msg += " (" + hint + ")";
-    } else {
-      msg += "; expected one of:";
-      for (const auto& k : known) msg += " " + k;
-    }
-    r.error(it->first, base.empty() ? key : base + "." + key, msg);
-  }
-}
+using Reader = detail::YamlSource;
+using detail::read_seed;
+using detail::read_string;
+using detail::unknown_keys;
 
 // The text of a value as an override takes it: a scalar as written, anything else in YAML flow
 // style (a list `[0.9, 0.5]`), which the override reads back as YAML.
@@ -156,7 +99,7 @@ ParsedSweep parse_root(YAML::Node root, const std::string& file) {
   spec.base_dir = fs::path(file).parent_path().string();
   if (spec.base_dir.empty()) spec.base_dir = ".";
   spec.name = fs::path(file).stem().string();
-  Reader r{file, diag};
+  Reader r{file, diag, {}};
   if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) {
     r.error(root, "", "expected a map with the keys name, experiment, seed, set, grid or points, summary, plot; got " +
@@ -636,20 +579,7 @@ std::string points_text(const std::vector<std::size_t>& pts, const SweepSpec& sp
 // ---------------------------------------------------------------------------------------------
 // Files
 
-// Runs `argv` and waits; returns the exit code, or -1 if it could not start.
-int spawn_and_wait(const std::vector<std::string>& argv) {
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, args[0], nullptr, nullptr, args.data(), environ) != 0) return -1;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return -1;
-  }
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-}
+using detail::spawn_and_wait;
 
 // The exit code tools/plots scripts use when matplotlib cannot be imported.
 constexpr int kPlotMissingMatplotlib = 3;

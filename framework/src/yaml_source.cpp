@@ -1,0 +1,109 @@
+#include "yaml_source.hpp"
+
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <climits>
+
+#include "lida/config.hpp"
+
+extern char** environ;
+
+namespace lida::detail {
+
+const std::string* YamlSource::override_for(const std::string& path) const {
+  for (const auto& [p, text] : overridden) {
+    if (path == p) return &text;
+    if (path.size() > p.size() && path.compare(0, p.size(), p) == 0 && (path[p.size()] == '.' || path[p.size()] == '['))
+      return &text;
+  }
+  return nullptr;
+}
+
+SourceMark YamlSource::mark(const YAML::Node& n, const std::string& path) const {
+  SourceMark m{file, 0, 0, path};
+  if (const std::string* o = override_for(path)) {
+    m.file = "--set " + *o;
+  } else if (n.IsDefined() && n.Mark().line >= 0) {
+    m.line = n.Mark().line + 1;
+    m.column = n.Mark().column + 1;
+  }
+  return m;
+}
+
+void YamlSource::error(const YAML::Node& n, const std::string& path, const std::string& msg) const {
+  error_at(mark(n, path), msg);
+}
+
+void YamlSource::error_at(const SourceMark& m, const std::string& msg) const {
+  diag.add(Diagnostic{m.file, m.line, m.column, m.path, msg});
+}
+
+bool read_string(const YamlSource& r, const YAML::Node& n, const std::string& path, std::string& out) {
+  if (!n.IsScalar()) {
+    r.error(n, path, "expected a string, got " + describe_node(n));
+    return false;
+  }
+  out = n.Scalar();
+  return true;
+}
+
+bool read_bool(const YamlSource& r, const YAML::Node& n, const std::string& path, bool& out) {
+  const std::string s = n.IsScalar() ? n.Scalar() : std::string();
+  if (s == "true" || s == "True" || s == "TRUE" || s == "yes" || s == "on") return out = true, true;
+  if (s == "false" || s == "False" || s == "FALSE" || s == "no" || s == "off") return out = false, true;
+  r.error(n, path, "expected true or false, got " + describe_node(n));
+  return false;
+}
+
+bool read_seed(const YamlSource& r, const YAML::Node& n, const std::string& path, std::uint64_t& out) {
+  std::uint64_t v = 0;
+  const std::string s = n.IsScalar() ? n.Scalar() : std::string();
+  const char* b = s.data();
+  const char* e = s.data() + s.size();
+  if (b != e && *b == '+') ++b;
+  auto res = std::from_chars(b, e, v);
+  if (s.empty() || res.ec != std::errc() || res.ptr != e || b == e || v > static_cast<std::uint64_t>(INT64_MAX)) {
+    r.error(n, path, "expected an integer in [0, " + std::to_string(INT64_MAX) + "], got " + describe_node(n));
+    return false;
+  }
+  out = v;
+  return true;
+}
+
+void unknown_keys(const YamlSource& r, const YAML::Node& map, const std::string& base,
+                  const std::vector<std::string>& known) {
+  if (!map.IsMap()) return;
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+    std::string msg = "unknown key '" + key + "'";
+    const std::string hint = did_you_mean(key, known);
+    if (!hint.empty()) {
+      msg += " (" + hint + ")";
+    } else {
+      msg += "; expected one of:";
+      for (const auto& k : known) msg += " " + k;
+    }
+    r.error(it->first, base.empty() ? key : base + "." + key, msg);
+  }
+}
+
+int spawn_and_wait(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, args[0], nullptr, nullptr, args.data(), environ) != 0) return -1;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return -1;
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+}
+
+}  // namespace lida::detail

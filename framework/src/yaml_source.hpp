@@ -1,0 +1,45 @@
+#pragma once
+
+// Internal to the framework library: reading the framework's own YAML files (agent,
+// experiment and sweep files) with diagnostics that point at the file, line and column of a
+// node, or at the --set override that replaced it.
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "lida/error.hpp"
+#include "lida/params.hpp"
+
+namespace lida::detail {
+
+struct YamlSource {
+  std::string file;
+  Diagnostics& diag;
+  /// Canonical key path → the text of the --set override that set it (and everything below).
+  std::vector<std::pair<std::string, std::string>> overridden;
+
+  const std::string* override_for(const std::string& path) const;
+  /// The node's position in `file`, or "--set <override>" (no line) if an override set `path`.
+  SourceMark mark(const YAML::Node& n, const std::string& path) const;
+  void error(const YAML::Node& n, const std::string& path, const std::string& msg) const;
+  void error_at(const SourceMark& m, const std::string& msg) const;
+};
+
+/// Each reports "expected …, got <what the node is>" at the node and returns false on a mismatch.
+bool read_string(const YamlSource& r, const YAML::Node& n, const std::string& path, std::string& out);
+bool read_bool(const YamlSource& r, const YAML::Node& n, const std::string& path, bool& out);
+/// An integer in [0, INT64_MAX].
+bool read_seed(const YamlSource& r, const YAML::Node& n, const std::string& path, std::uint64_t& out);
+/// Reports every key of `map` not in `known`, with a suggestion or the list of known keys.
+void unknown_keys(const YamlSource& r, const YAML::Node& map, const std::string& base,
+                  const std::vector<std::string>& known);
+
+/// Runs `argv` (argv[0] a path) with this process's environment and waits; returns its exit
+/// code, 128 + the signal if a signal ended it, or -1 if it could not start.
+int spawn_and_wait(const std::vector<std::string>& argv);
+
+}  // namespace lida::detail
