@@ -15,8 +15,14 @@ std::size_t find_channel(const std::vector<Channel>& chans, const std::string& n
   for (std::size_t i = 0; i < chans.size(); ++i)
     if (chans[i].name == name) return i;
   std::string known;
-  for (const auto& c : chans) known += (known.empty() ? "" : ", ") + c.name;
-  throw ConfigError(std::string("the world has no ") + what + " channel '" + name + "' (it has: " + known + ")");
+  std::vector<std::string> names;
+  for (const auto& c : chans) {
+    known += (known.empty() ? "" : ", ") + c.name;
+    names.push_back(c.name);
+  }
+  const std::string hint = did_you_mean(name, names);
+  throw ConfigError(std::string("the world has no ") + what + " channel '" + name + "' (it has: " + known + ")" +
+                    (hint.empty() ? "" : "; " + hint));
 }
 }  // namespace
 

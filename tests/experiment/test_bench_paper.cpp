@@ -3,6 +3,7 @@
 // ways, and says so; bad usage is exit code 2 with the reason.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <map>
@@ -112,7 +113,11 @@ TEST_CASE("lida bench paper: the same trials through the agent and as bare physi
   const double physics = std::stod(f["physics_s"]);
   CHECK(agent > 0.0);
   CHECK(physics > 0.0);
-  CHECK(std::stod(f["overhead_ratio"]) == Approx(agent / physics).epsilon(0.01));
+  // The ratio of the unrounded times: within what the 3-decimal rounding of each allows.
+  const double ratio = std::stod(f["overhead_ratio"]);
+  const double half = 0.0005;
+  CHECK(ratio >= (agent - half) / (physics + half) - half);
+  CHECK(ratio <= (agent + half) / std::max(physics - half, 1e-9) + half);
 }
 
 TEST_CASE("lida bench paper: bad usage and a missing experiment are exit code 2 with the reason", "[experiment][bench]") {

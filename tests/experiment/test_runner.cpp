@@ -196,6 +196,11 @@ TEST_CASE("a failure while running exits 1 and writes no result file", "[experim
   r = run_in_process(request(file3, dir + "/out3"));
   CHECK(r.code == 2);
   CHECK_THAT(r.err, Contains("the world has no ground-truth channel 'place' (it has: position, velocity)"));
+  // A misspelt one gets a suggestion.
+  const std::string file3b = write_experiment(dir, "movements: 8, units: 2, truth: positon");
+  r = run_in_process(request(file3b, dir + "/out3b"));
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Contains("channel 'positon' (it has: position, velocity); did you mean 'position'?"));
 
   // The output directory cannot be made.
   write_file(dir + "/plain", "x");
