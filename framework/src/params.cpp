@@ -262,6 +262,12 @@ std::string value_to_text(const ParamValue& v) {
   if (const auto* s = std::get_if<std::string>(&v)) return s->empty() ? "\"\"" : *s;
   if (const auto* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
   if (const auto* d = std::get_if<double>(&v)) return num(*d);
+  // As the doubles above (12 significant digits), not the emitter's 17: 0.1, not 0.10000000000000001.
+  if (const auto* list = std::get_if<std::vector<double>>(&v)) {
+    std::string s = "[";
+    for (std::size_t i = 0; i < list->size(); ++i) s += (i ? ", " : "") + num((*list)[i]);
+    return s + "]";
+  }
   YAML::Emitter e;
   e << YAML::Flow << value_to_yaml(v);
   return e.c_str();

@@ -209,3 +209,15 @@ TEST_CASE("every agent file in config/agents validates", "[config]") {
     CHECK_THAT(r.out, Contains("valid"));
   }
 }
+
+TEST_CASE("parameter values print with 12 significant digits, lists too", "[config][params]") {
+  CHECK(lida::value_to_text(lida::ParamValue{0.1}) == "0.1");
+  CHECK(lida::value_to_text(lida::ParamValue{std::vector<double>{0.0, 0.1, 25.0, 0.3, 0.092}}) ==
+        "[0, 0.1, 25, 0.3, 0.092]");
+  CHECK(lida::value_to_text(lida::ParamValue{std::vector<double>{}}) == "[]");
+  CHECK(lida::value_to_text(lida::ParamValue{std::vector<std::string>{"a", "b"}}) == "[a, b]");
+  const lida::Manifest m = lida::ManifestBuilder("t", lida::TypeKind::Module, "doc")
+                               .param_doubles("xyz", std::vector<double>{0.22, 0.0, 0.025}, -1.0, 1.0, "where", "m")
+                               .build();
+  CHECK(m.find_param("xyz")->default_text() == "[0.22, 0, 0.025]");
+}
