@@ -15,6 +15,7 @@
 #include <spdlog/sinks/ostream_sink.h>
 
 #include <lida/agent.hpp>
+#include <lida/distributed.hpp>
 #include <lida/plugin.hpp>
 #include <lida/stepper.hpp>
 #include <lida/version.hpp>
@@ -255,6 +256,13 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
     std::vector<std::string> rev(args.rbegin(), args.rend());
     app.parse(rev);
   } catch (const CLI::ParseError& e) {
+    // Under mpirun or srun every rank parses the same command line; a usage error is told
+    // once, by rank 0 (--help and --version too).
+    if (launcher_rank() > 0) {
+      std::ostringstream discard;
+      const int code = app.exit(e, discard, discard);
+      return code == 0 ? 0 : 2;
+    }
     const int code = app.exit(e, out, err);
     return code == 0 ? 0 : 2;
   }

@@ -1,8 +1,10 @@
 #include "lida/distributed.hpp"
 
+#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <iostream>
 #include <limits>
 #include <list>
@@ -208,5 +210,17 @@ void abort_job(const std::string& message) {
 }  // namespace mpi
 
 #endif
+
+int launcher_rank() {
+  for (const char* name : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK", "SLURM_PROCID"}) {
+    const char* value = std::getenv(name);
+    if (value == nullptr || *value == '\0') continue;
+    int rank = 0;
+    const char* end = value + std::strlen(value);
+    const auto [ptr, ec] = std::from_chars(value, end, rank);
+    if (ec == std::errc() && ptr == end && rank >= 0) return rank;
+  }
+  return -1;
+}
 
 }  // namespace lida

@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <cstdlib>
+
 #include "support.hpp"
 
 using Catch::Matchers::Contains;
@@ -19,6 +21,27 @@ TEST_CASE("lida --version and --help exit 0; bad usage exits 2", "[cli]") {
   CHECK(missing.exit_code == 2);
   CHECK_THAT(missing.err, Contains("agent is required"));
   CHECK(run_lida("run config/agents/plugin_demo.yaml --ticks -3").exit_code == 2);
+}
+
+TEST_CASE("under a launcher only rank 0 reports a usage error", "[cli][mpi]") {
+  // What mpirun and srun put into every rank's environment.
+  for (const char* name : {"OMPI_COMM_WORLD_RANK", "SLURM_PROCID"}) {
+    INFO(name);
+    ::setenv(name, "1", 1);
+    auto other = run_lida("experiment --out");
+    ::setenv(name, "0", 1);
+    auto first = run_lida("experiment --out");
+    ::unsetenv(name);
+    CHECK(other.exit_code == 2);
+    CHECK(other.err.empty());
+    CHECK(first.exit_code == 2);
+    CHECK_THAT(first.err, Contains("--out"));
+  }
+  ::setenv("PMI_RANK", "x", 1);  // not a number: as if no launcher
+  auto odd = run_lida("experiment --out");
+  ::unsetenv("PMI_RANK");
+  CHECK(odd.exit_code == 2);
+  CHECK_FALSE(odd.err.empty());
 }
 
 TEST_CASE("lida validate exits 0 for a valid file and 2 with every error listed", "[cli][config]") {

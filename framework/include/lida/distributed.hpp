@@ -13,6 +13,12 @@ namespace lida {
 // True when this build can run over MPI (-DLIDA_WITH_MPI=ON).
 bool mpi_built();
 
+// The rank a launcher gave this process, read from its environment before (or without) MPI:
+// OMPI_COMM_WORLD_RANK (Open MPI's mpirun), PMIX_RANK, PMI_RANK (MPICH, Intel MPI) or
+// SLURM_PROCID (srun), the first that is set to a number; -1 when none is. For deciding who
+// reports a command-line error that every process of the job sees.
+int launcher_rank();
+
 // Joins the MPI job this process was started in (mpirun, srun; a process started alone is a
 // job of one rank). MPI is initialised with MPI_THREAD_FUNNELED: only the thread that called
 // start_mpi may call the functions in lida::mpi below, other threads must not. MPI is finalised
