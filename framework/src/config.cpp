@@ -69,14 +69,7 @@ class MapReader {
     for (auto it = node_.begin(); it != node_.end(); ++it) {
       const std::string key = it->first.Scalar();
       if (std::find(known_.begin(), known_.end(), key) != known_.end()) continue;
-      std::string msg = "unknown key '" + key + "'";
-      const std::string hint = did_you_mean(key, known_);
-      if (!hint.empty()) msg += " (" + hint + ")";
-      else {
-        msg += "; expected one of:";
-        for (const auto& k : known_) msg += " " + k;
-      }
-      ctx_.error(it->first, join_path(path_, key), msg);
+      ctx_.error(it->first, join_path(path_, key), unknown_key_message(key, known_));
     }
   }
 
@@ -334,6 +327,15 @@ std::string did_you_mean(const std::string& word, const std::vector<std::string>
     }
   }
   return best.empty() ? std::string() : "did you mean '" + best + "'?";
+}
+
+std::string unknown_key_message(const std::string& key, const std::vector<std::string>& known) {
+  std::string msg = "unknown key '" + key + "'";
+  const std::string hint = did_you_mean(key, known);
+  if (!hint.empty()) return msg + " (" + hint + ")";
+  msg += "; expected one of:";
+  for (const auto& k : known) msg += " " + k;
+  return msg;
 }
 
 Override parse_override(const std::string& arg) {

@@ -127,15 +127,7 @@ void Fields::finish() {
   for (auto it = node_.begin(); it != node_.end(); ++it) {
     const std::string key = it->first.Scalar();
     if (std::find(known_.begin(), known_.end(), key) != known_.end()) continue;
-    std::string msg = "unknown key '" + key + "'";
-    const std::string hint = did_you_mean(key, known_);
-    if (!hint.empty()) {
-      msg += " (" + hint + ")";
-    } else {
-      msg += "; expected one of:";
-      for (const auto& k : known_) msg += " " + k;
-    }
-    error(it->first, child(key), msg);
+    error(it->first, child(key), unknown_key_message(key, known_));
   }
 }
 

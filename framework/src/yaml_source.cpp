@@ -80,15 +80,7 @@ void unknown_keys(const YamlSource& r, const YAML::Node& map, const std::string&
   for (auto it = map.begin(); it != map.end(); ++it) {
     const std::string key = it->first.Scalar();
     if (std::find(known.begin(), known.end(), key) != known.end()) continue;
-    std::string msg = "unknown key '" + key + "'";
-    const std::string hint = did_you_mean(key, known);
-    if (!hint.empty()) {
-      msg += " (" + hint + ")";
-    } else {
-      msg += "; expected one of:";
-      for (const auto& k : known) msg += " " + k;
-    }
-    r.error(it->first, base.empty() ? key : base + "." + key, msg);
+    r.error(it->first, base.empty() ? key : base + "." + key, unknown_key_message(key, known));
   }
 }
 

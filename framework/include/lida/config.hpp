@@ -114,4 +114,8 @@ std::string describe_node(const YAML::Node& n);
 // "did you mean 'x'?" for the closest candidate within a small edit distance, or "".
 std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates);
 
+// "unknown key 'k' (did you mean 'x'?)", or "unknown key 'k'; expected one of: a b c" when
+// no known key is close: the message of every reader of the framework's YAML maps.
+std::string unknown_key_message(const std::string& key, const std::vector<std::string>& known);
+
 }  // namespace lida
