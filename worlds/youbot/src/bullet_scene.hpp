@@ -55,7 +55,6 @@ struct BulletScene {
   /// already is). With JointFriction::Explicit a motor is in the solve only while
   /// it is a velocity servo; re-entering puts it last in the constraint order.
   void set_motor_active(int dof, bool active);
-  bool motor_active(int dof) const { return motor_active_[static_cast<std::size_t>(dof)] != 0; }
 
   std::unique_ptr<btDefaultCollisionConfiguration> collision_config;
   std::unique_ptr<btCollisionDispatcher> dispatcher;
