@@ -14,7 +14,7 @@
 #include <sstream>
 
 #include <lida/agent.hpp>
-#include <lida/experiment.hpp>
+#include <lida/experiment/experiment_file.hpp>
 
 #include "bench_paper.hpp"
 
@@ -89,15 +89,10 @@ PaperBenchResult bench_paper(const PaperBenchRequest& req, Registry& registry) {
     if (!fs::exists(file, ec))
       throw ConfigError("lida bench paper: no " + file + " in the current directory; name the experiment with --experiment");
   }
-  const SplitOverrides ov = split_experiment_overrides(req.sets, req.seed);
-  const ExperimentSpec spec = load_experiment(file, ov, registry);
-  std::unique_ptr<Protocol> protocol = spec.protocol->make_protocol();
-  {
-    Diagnostics diag;
-    protocol->configure(spec.protocol_params, diag);
-    diag.throw_if_any();
-  }
-  const std::vector<ConditionConfig> conditions = build_conditions(spec, *protocol, registry);
+  const PreparedExperiment prepared = prepare_experiment(file, split_experiment_overrides(req.sets, req.seed), registry);
+  const ExperimentSpec& spec = prepared.spec;
+  const Protocol* protocol = prepared.protocol.get();
+  const std::vector<ConditionConfig>& conditions = prepared.conditions;
   for (const auto& c : conditions)
     if (!c.agent.world.present)
       throw ConfigError("lida bench paper: condition '" + c.label + "' has no world: there is no physics to compare with");
@@ -133,20 +128,16 @@ PaperBenchResult bench_paper(const PaperBenchRequest& req, Registry& registry) {
     }
   }
 
-  const Rng root(spec.seed);
   // One unit through the agent: returns the seconds spent running it (agent construction
   // excluded) and fills its tape and final ground truth.
   auto agent_run = [&](BenchUnit& b) {
-    const Rng unit_rng = root.derive(static_cast<std::uint64_t>(b.unit));
+    const UnitSeeds seeds = unit_seeds(spec.seed, b.unit);
     AgentConfig cfg = conditions[b.condition].agent;
-    cfg.seed = unit_rng.derive("agent").next_u64() >> 1;
+    cfg.seed = seeds.agent_seed;
     Agent agent(cfg, registry, req.log_sink);
-    std::unique_ptr<Protocol> p = spec.protocol->make_protocol();
-    Diagnostics diag;
-    p->configure(spec.protocol_params, diag);
-    diag.throw_if_any();
+    std::unique_ptr<Protocol> p = configured_protocol(spec);
     std::size_t left = b.budget;
-    BenchRunner runner(agent, unit_rng.derive("protocol"), spec.seed, b.condition, conditions[b.condition].label, left);
+    BenchRunner runner(agent, seeds.protocol_rng, spec.seed, b.condition, conditions[b.condition].label, left);
     b.tape.clear();
     agent.record_world(&b.tape);
     // The unit index within its condition, as the protocol numbers them.

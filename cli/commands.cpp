@@ -15,7 +15,7 @@
 #include <spdlog/sinks/ostream_sink.h>
 
 #include <lida/agent.hpp>
-#include <lida/distributed.hpp>
+#include <lida/experiment/distributed.hpp>
 #include <lida/plugin.hpp>
 #include <lida/stepper.hpp>
 #include <lida/version.hpp>

@@ -1,37 +1,21 @@
 #include "experiment_commands.hpp"
 
-#include <unistd.h>
-
 #include <atomic>
-#include <csignal>
-#include <iostream>
 #include <memory>
 #include <string>
-#include <vector>
 
-#include <lida/distributed.hpp>
-#include <lida/experiment.hpp>
-#include <lida/plugin.hpp>
+#include <lida/experiment/distributed.hpp>
+#include <lida/experiment/runner.hpp>
 #include <lida/registry.hpp>
+
+#include "run_options.hpp"
 
 namespace lida::cli {
 namespace {
 
-std::atomic<bool> g_stop{false};
-extern "C" void on_experiment_sigint(int) { g_stop = true; }
-
-struct ExperimentOptions {
-  std::string file;
-  std::string out;
-  std::int64_t seed = -1;
-  std::vector<std::string> sets;
-  unsigned threads = 1;
-  bool mpi = false;
-  bool no_plots = false;
+struct ExperimentOptions : RunOptions {
   bool strict = false;
-  std::string progress = "auto";
 };
-
 
 int run_experiment_command(const ExperimentOptions& o, std::ostream& out, std::ostream& err) {
   if (o.mpi) {
@@ -42,38 +26,16 @@ int run_experiment_command(const ExperimentOptions& o, std::ostream& out, std::o
     // Before anything else, on the main thread: only this thread will talk to the other ranks.
     start_mpi();
   }
-  Registry registry;
-  register_builtins(registry);
-  load_plugin_path(registry);
-
-  ExperimentRequest req;
-  req.file = o.file;
-  req.out_dir = o.out;
-  if (o.seed >= 0) req.seed = static_cast<std::uint64_t>(o.seed);
-  req.sets = o.sets;
-  req.threads = o.threads;
-  req.mpi = o.mpi;
-  req.plots = !o.no_plots;
-  req.strict = o.strict;
-  req.progress = progress_mode(o.progress, err);
-  req.stop = &g_stop;
-
-  g_stop = false;
-  auto previous = std::signal(SIGINT, on_experiment_sigint);
-  const int code = experiment_main(req, registry, out, err);
-  std::signal(SIGINT, previous);
-  return code;
+  Registry registry = command_registry();
+  return run_interruptible([&](const std::atomic<bool>* stop) {
+    ExperimentRequest req;
+    fill_request(req, o, stop, err);
+    req.strict = o.strict;
+    return experiment_main(req, registry, out, err);
+  });
 }
 
 }  // namespace
-
-ProgressMode progress_mode(const std::string& choice, std::ostream& err) {
-  if (choice == "bar") return ProgressMode::kBar;
-  if (choice == "lines") return ProgressMode::kLines;
-  if (choice == "none") return ProgressMode::kNone;
-  // auto: a bar on a terminal, plain lines otherwise.
-  return &err == &std::cerr && ::isatty(STDERR_FILENO) ? ProgressMode::kBar : ProgressMode::kLines;
-}
 
 void add_experiment_commands(CLI::App& app, CommandSet& set) {
   auto o = std::make_shared<ExperimentOptions>();

@@ -1,68 +1,34 @@
 #include "sweep_commands.hpp"
 
-#include "experiment_commands.hpp"
-
-
 #include <atomic>
-#include <csignal>
-#include <iostream>
 #include <memory>
 #include <string>
-#include <vector>
 
-#include <lida/distributed.hpp>
-#include <lida/plugin.hpp>
+#include <lida/experiment/distributed.hpp>
+#include <lida/experiment/sweep.hpp>
 #include <lida/registry.hpp>
-#include <lida/sweep.hpp>
+
+#include "run_options.hpp"
 
 namespace lida::cli {
 namespace {
 
-std::atomic<bool> g_stop{false};
-extern "C" void on_sweep_sigint(int) { g_stop = true; }
-
-struct SweepOptions {
-  std::string file;
-  std::string out;
-  std::int64_t seed = -1;
-  std::vector<std::string> sets;
-  unsigned threads = 1;
-  bool mpi = false;
-  bool no_plots = false;
-  std::string progress = "auto";
-};
-
-
-int run_sweep_command(const SweepOptions& o, std::ostream& out, std::ostream& err) {
+int run_sweep_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
   // Before anything else, on the main thread: only this thread will talk to the other ranks.
   // (Without an MPI build the sweep's validation reports --mpi as a usage error.)
   if (o.mpi && mpi_built()) start_mpi();
-  Registry registry;
-  register_builtins(registry);
-  load_plugin_path(registry);
-
-  SweepRequest req;
-  req.file = o.file;
-  req.out_dir = o.out;
-  if (o.seed >= 0) req.seed = static_cast<std::uint64_t>(o.seed);
-  req.sets = o.sets;
-  req.threads = o.threads;
-  req.mpi = o.mpi;
-  req.plots = !o.no_plots;
-  req.progress = progress_mode(o.progress, err);
-  req.stop = &g_stop;
-
-  g_stop = false;
-  auto previous = std::signal(SIGINT, on_sweep_sigint);
-  const int code = sweep_main(req, registry, out, err);
-  std::signal(SIGINT, previous);
-  return code;
+  Registry registry = command_registry();
+  return run_interruptible([&](const std::atomic<bool>* stop) {
+    SweepRequest req;
+    fill_request(req, o, stop, err);
+    return sweep_main(req, registry, out, err);
+  });
 }
 
 }  // namespace
 
 void add_sweep_commands(CLI::App& app, CommandSet& set) {
-  auto o = std::make_shared<SweepOptions>();
+  auto o = std::make_shared<RunOptions>();
   auto* sub = app.add_subcommand("sweep",
                                  "Run an experiment over a grid of parameter values, one complete experiment per point; "
                                  "exit 0 done, 130 interrupted (completed points kept), 2 bad configuration, 1 failure");

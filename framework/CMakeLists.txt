@@ -2,12 +2,12 @@ add_library(lida_framework SHARED
   src/activation.cpp
   src/agent.cpp
   src/config.cpp
-  src/distributed.cpp
   src/error.cpp
   src/events.cpp
-  src/experiment.cpp
   src/fields.cpp
+  src/format.cpp
   src/logging.cpp
+  src/messages.cpp
   src/module.cpp
   src/node_structure.cpp
   src/params.cpp
@@ -15,7 +15,6 @@ add_library(lida_framework SHARED
   src/random.cpp
   src/registry.cpp
   src/stepper.cpp
-  src/sweep.cpp
   src/task.cpp
   src/task_manager.cpp
   src/world.cpp
@@ -30,14 +29,6 @@ target_compile_features(lida_framework PUBLIC cxx_std_20)
 target_link_libraries(lida_framework PUBLIC yaml-cpp spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE ${CMAKE_DL_LIBS})
 lida_target_defaults(lida_framework)
-# MPI stays private to the library (only src/distributed.cpp includes mpi.h), so nothing that
-# links the framework, in tree or installed, needs MPI's headers.
-if(LIDA_WITH_MPI)
-  find_package(MPI REQUIRED COMPONENTS CXX)
-  target_link_libraries(lida_framework PRIVATE MPI::MPI_CXX)
-  target_compile_definitions(lida_framework PRIVATE LIDA_WITH_MPI=1)
-endif()
-
 # Installation: headers, the library and a CMake package, so that a plugin builds out of
 # tree with find_package(lida) and lida_add_plugin().
 include(CMakePackageConfigHelpers)

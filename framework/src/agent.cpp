@@ -5,6 +5,7 @@
 #include <sstream>
 #include <thread>
 
+#include "lida/cognition.hpp"
 #include "lida/plugin.hpp"
 
 namespace lida {
@@ -265,6 +266,17 @@ std::string Agent::module_summary(const std::string& name) const {
   if (name == "world" && world_) return world_->summary();
   const Module* m = module(name);
   return m ? m->summary() : std::string();
+}
+
+std::size_t clear_long_term_memory(Agent& agent) {
+  std::size_t n = 0;
+  for (Module* m : agent.modules()) {
+    if (auto* ltm = dynamic_cast<LongTermMemory*>(m)) {
+      ltm->clear();
+      ++n;
+    }
+  }
+  return n;
 }
 
 }  // namespace lida

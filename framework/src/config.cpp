@@ -8,8 +8,9 @@
 #include <set>
 #include <sstream>
 
+#include "lida/format.hpp"
 #include "lida/plugin.hpp"
-#include "yaml_source.hpp"
+#include "lida/yaml_source.hpp"
 
 namespace fs = std::filesystem;
 
@@ -102,13 +103,6 @@ bool read_int(const Ctx& ctx, const YAML::Node& n, const std::string& path, std:
   return true;
 }
 
-std::string num_text(double v) {
-  std::ostringstream os;
-  os.precision(12);
-  os << v;
-  return os.str();
-}
-
 bool read_double(const Ctx& ctx, const YAML::Node& n, const std::string& path, double min, double max, double& out,
                  const std::string& range) {
   double v = 0;
@@ -117,7 +111,7 @@ bool read_double(const Ctx& ctx, const YAML::Node& n, const std::string& path, d
     return false;
   }
   if (v < min || v > max) {
-    ctx.error(n, path, "expected a number in " + range + ", got " + num_text(v));
+    ctx.error(n, path, "expected a number in " + range + ", got " + format_short(v));
     return false;
   }
   out = v;
@@ -291,52 +285,6 @@ std::string provides_text(const Manifest& m) {
 }
 
 }  // namespace
-
-std::string describe_node(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Undefined: return "nothing";
-    case YAML::NodeType::Null: return "null";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a map";
-    case YAML::NodeType::Scalar: return "\"" + n.Scalar() + "\"";
-  }
-  return "?";
-}
-
-std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates) {
-  auto distance = [](const std::string& a, const std::string& b) {
-    std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-    for (std::size_t i = 1; i <= a.size(); ++i) {
-      cur[0] = i;
-      for (std::size_t j = 1; j <= b.size(); ++j) {
-        const std::size_t sub = prev[j - 1] + (std::tolower(a[i - 1]) == std::tolower(b[j - 1]) ? 0 : 1);
-        cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
-      }
-      std::swap(prev, cur);
-    }
-    return prev[b.size()];
-  };
-  std::string best;
-  std::size_t best_d = std::max<std::size_t>(2, word.size() / 3) + 1;
-  for (const auto& c : candidates) {
-    const std::size_t d = distance(word, c);
-    if (d < best_d) {
-      best_d = d;
-      best = c;
-    }
-  }
-  return best.empty() ? std::string() : "did you mean '" + best + "'?";
-}
-
-std::string unknown_key_message(const std::string& key, const std::vector<std::string>& known) {
-  std::string msg = "unknown key '" + key + "'";
-  const std::string hint = did_you_mean(key, known);
-  if (!hint.empty()) return msg + " (" + hint + ")";
-  msg += "; expected one of:";
-  for (const auto& k : known) msg += " " + k;
-  return msg;
-}
 
 Override parse_override(const std::string& arg) {
   const std::size_t eq = arg.find('=');
@@ -718,17 +666,6 @@ AgentConfig parse_root(YAML::Node root, const std::string& file, const std::vect
   return cfg;
 }
 
-YAML::Node params_yaml(const Params& p) {
-  YAML::Node n(YAML::NodeType::Map);
-  for (const auto& name : p.order()) {
-    auto it = p.values().find(name);
-    if (it == p.values().end()) continue;
-    if (const auto* y = std::get_if<YAML::Node>(&it->second); y && (!y->IsDefined() || y->IsNull())) continue;
-    n[name] = value_to_yaml(it->second);
-  }
-  return n;
-}
-
 }  // namespace
 
 AgentConfig parse_agent_config(const std::string& text, const std::string& file, const std::vector<Override>& overrides,
@@ -754,13 +691,13 @@ YAML::Node AgentConfig::to_yaml() const {
   }
   if (world.present) {
     n["world"]["type"] = world.type;
-    n["world"]["params"] = params_yaml(world.params);
+    n["world"]["params"] = params_to_yaml(world.params);
   }
   for (const auto& m : modules) {
     YAML::Node mn(YAML::NodeType::Map);
     mn["name"] = m.name;
     mn["type"] = m.type;
-    mn["params"] = params_yaml(m.params);
+    mn["params"] = params_to_yaml(m.params);
     if (!m.connections.empty()) {
       for (const auto& c : m.connections) {
         if (c.targets.size() == 1) mn["connections"][c.name] = c.targets.front();
@@ -779,7 +716,7 @@ YAML::Node AgentConfig::to_yaml() const {
     if (t.delay > 0) tn["delay"] = t.delay;
     tn["phase"] = t.phase;
     tn["jitter"] = t.jitter;
-    tn["params"] = params_yaml(t.params);
+    tn["params"] = params_to_yaml(t.params);
     n["tasks"].push_back(tn);
   }
   n["logging"]["level"] = std::string(spdlog::level::to_string_view(logging.levels.default_level).data());

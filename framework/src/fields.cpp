@@ -3,21 +3,11 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <sstream>
 
-#include "lida/config.hpp"
+#include "lida/format.hpp"
+#include "lida/messages.hpp"
 
 namespace lida {
-namespace {
-
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(12);
-  os << v;
-  return os.str();
-}
-
-}  // namespace
 
 Fields::Fields(const Params& params, const YAML::Node& node, std::string path, Diagnostics& diag)
     : params_(params), node_(node), path_(std::move(path)), diag_(diag) {
@@ -62,13 +52,13 @@ double Fields::number(const std::string& key, std::optional<double> def, double 
   const bool parsed = v.IsScalar() && !v.Scalar().empty() &&
                       ((d = std::strtod(v.Scalar().c_str(), &end)), end == v.Scalar().c_str() + v.Scalar().size()) &&
                       std::isfinite(d);
-  const std::string range = "[" + num(min) + ", " + num(max) + "]";
+  const std::string range = "[" + format_short(min) + ", " + format_short(max) + "]";
   if (!parsed) {
     error(v, child(key), "expected a number in " + range + ", got " + describe_node(v));
     return def.value_or(0.0);
   }
   if (d < min || d > max) {
-    error(v, child(key), "expected a number in " + range + ", got " + num(d));
+    error(v, child(key), "expected a number in " + range + ", got " + format_short(d));
     return def.value_or(min);
   }
   return d;

@@ -1,7 +1,8 @@
 #include "lida/params.hpp"
 
 #include <cmath>
-#include <sstream>
+
+#include "lida/format.hpp"
 
 namespace lida {
 
@@ -29,16 +30,6 @@ const char* to_string(TypeKind k) {
   return "?";
 }
 
-namespace {
-std::string num(double v) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  std::ostringstream os;
-  os.precision(12);
-  os << v;
-  return os.str();
-}
-}  // namespace
-
 std::string ParamSpec::range_text() const {
   if (type == ParamType::Choice) {
     std::string s = "one of ";
@@ -47,7 +38,7 @@ std::string ParamSpec::range_text() const {
   }
   if (type != ParamType::Int && type != ParamType::Double && type != ParamType::DoubleList) return "";
   if (std::isinf(min) && std::isinf(max)) return "";
-  return "[" + num(min) + ", " + num(max) + "]";
+  return "[" + format_short(min) + ", " + format_short(max) + "]";
 }
 
 std::string ParamSpec::default_text() const {
@@ -261,16 +252,27 @@ std::string value_to_text(const ParamValue& v) {
   }
   if (const auto* s = std::get_if<std::string>(&v)) return s->empty() ? "\"\"" : *s;
   if (const auto* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
-  if (const auto* d = std::get_if<double>(&v)) return num(*d);
+  if (const auto* d = std::get_if<double>(&v)) return format_short(*d);
   // As the doubles above (12 significant digits), not the emitter's 17: 0.1, not 0.10000000000000001.
   if (const auto* list = std::get_if<std::vector<double>>(&v)) {
     std::string s = "[";
-    for (std::size_t i = 0; i < list->size(); ++i) s += (i ? ", " : "") + num((*list)[i]);
+    for (std::size_t i = 0; i < list->size(); ++i) s += (i ? ", " : "") + format_short((*list)[i]);
     return s + "]";
   }
   YAML::Emitter e;
   e << YAML::Flow << value_to_yaml(v);
   return e.c_str();
+}
+
+YAML::Node params_to_yaml(const Params& p) {
+  YAML::Node n(YAML::NodeType::Map);
+  for (const auto& name : p.order()) {
+    auto it = p.values().find(name);
+    if (it == p.values().end()) continue;
+    if (const auto* y = std::get_if<YAML::Node>(&it->second); y && (!y->IsDefined() || y->IsNull())) continue;
+    n[name] = value_to_yaml(it->second);
+  }
+  return n;
 }
 
 }  // namespace lida

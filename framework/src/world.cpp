@@ -1,6 +1,6 @@
 #include "lida/world.hpp"
 
-#include "lida/config.hpp"
+#include "lida/messages.hpp"
 
 namespace lida {
 

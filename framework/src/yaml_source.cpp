@@ -1,16 +1,12 @@
-#include "yaml_source.hpp"
-
-#include <spawn.h>
-#include <sys/wait.h>
+#include "lida/yaml_source.hpp"
 
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <climits>
 
-#include "lida/config.hpp"
+#include "lida/messages.hpp"
 
-extern char** environ;
 
 namespace lida::detail {
 
@@ -82,20 +78,6 @@ void unknown_keys(const YamlSource& r, const YAML::Node& map, const std::string&
     if (std::find(known.begin(), known.end(), key) != known.end()) continue;
     r.error(it->first, base.empty() ? key : base + "." + key, unknown_key_message(key, known));
   }
-}
-
-int spawn_and_wait(const std::vector<std::string>& argv) {
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, args[0], nullptr, nullptr, args.data(), environ) != 0) return -1;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return -1;
-  }
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
 }
 
 }  // namespace lida::detail

@@ -19,7 +19,7 @@ add_executable(lida_experiment_tests
   test_wolpert_agent.cpp
   test_paper_agent.cpp
   test_bench_paper.cpp)
-target_link_libraries(lida_experiment_tests PRIVATE lida_builtins lida_hand1d lida_catch_main)
+target_link_libraries(lida_experiment_tests PRIVATE lida_builtins lida::experiment lida_hand1d lida_catch_main)
 target_compile_definitions(lida_experiment_tests PRIVATE
   LIDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LIDA_EXPERIMENT_CLI="$<TARGET_FILE:lida>"

@@ -4,7 +4,11 @@
 #include <string>
 #include <vector>
 
-#include <lida/experiment.hpp>
+#include <lida/experiment/experiment_file.hpp>
+#include <lida/experiment/output_dir.hpp>
+#include <lida/experiment/plot_scripts.hpp>
+#include <lida/experiment/runner.hpp>
+#include <lida/format.hpp>
 #include <lida/registry.hpp>
 
 namespace lida::test {

@@ -13,9 +13,9 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/sinks/null_sink.h>
 
-#include <lida/sweep.hpp>
+#include <lida/experiment/sweep.hpp>
 
-#include <lida/distributed.hpp>
+#include <lida/experiment/distributed.hpp>
 #include <lida/protocol.hpp>
 
 #include "support.hpp"

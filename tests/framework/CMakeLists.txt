@@ -15,6 +15,7 @@ add_executable(lida_framework_tests
   test_activation.cpp
   test_config.cpp
   test_agent.cpp
+  test_lifecycle.cpp
   test_plugins.cpp
   test_cli.cpp
   test_random.cpp

@@ -130,4 +130,8 @@ class Agent {
   double pace_origin_s_ = 0.0;
 };
 
+// Clears every module of `agent` that implements LongTermMemory (cognition.hpp); returns how many.
+// An experiment's trial that starts from a naive agent calls it.
+std::size_t clear_long_term_memory(Agent& agent);
+
 }  // namespace lida

@@ -7,6 +7,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "lida/logging.hpp"
+#include "lida/messages.hpp"
 #include "lida/params.hpp"
 #include "lida/registry.hpp"
 
@@ -107,15 +108,5 @@ Params validate_params(const YAML::Node& node, const Manifest& manifest, const s
 std::vector<std::pair<std::string, std::string>> apply_overrides(YAML::Node& root,
                                                                  const std::vector<Override>& overrides,
                                                                  Diagnostics& diag);
-
-// How a YAML node reads in an error message: "a map", "a list", "null", or the quoted scalar.
-std::string describe_node(const YAML::Node& n);
-
-// "did you mean 'x'?" for the closest candidate within a small edit distance, or "".
-std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates);
-
-// "unknown key 'k' (did you mean 'x'?)", or "unknown key 'k'; expected one of: a b c" when
-// no known key is close: the message of every reader of the framework's YAML maps.
-std::string unknown_key_message(const std::string& key, const std::vector<std::string>& known);
 
 }  // namespace lida

@@ -146,5 +146,8 @@ class Params {
 // Text form of a value as it appears in YAML (for --print-config, `lida list`).
 std::string value_to_text(const ParamValue& v);
 YAML::Node value_to_yaml(const ParamValue& v);
+// The values as a YAML map in declaration order, leaving out the YAML values that are null or
+// not given (the record of an effective configuration).
+YAML::Node params_to_yaml(const Params& p);
 
 }  // namespace lida

@@ -8,7 +8,7 @@
 #include <tuple>
 
 #include <lida/agent.hpp>
-#include <lida/experiment.hpp>
+#include <lida/format.hpp>
 #include <lida/plugin.hpp>
 
 namespace lida::dong2015 {

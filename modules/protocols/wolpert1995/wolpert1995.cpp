@@ -5,7 +5,7 @@
 #include <map>
 
 #include <lida/agent.hpp>
-#include <lida/experiment.hpp>
+#include <lida/format.hpp>
 #include <lida/plugin.hpp>
 
 namespace lida::wolpert1995 {

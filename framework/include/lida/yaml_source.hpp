@@ -1,8 +1,8 @@
 #pragma once
 
-// Internal to the framework library: reading the framework's own YAML files (agent,
-// experiment and sweep files) with diagnostics that point at the file, line and column of a
-// node, or at the --set override that replaced it.
+// Reading the framework's own YAML files (agent files here; experiment and sweep files in the
+// experiment library) with diagnostics that point at the file, line and column of a node, or at
+// the --set override that replaced it. Not a plugin API: the names may change.
 
 #include <cstdint>
 #include <string>
@@ -37,9 +37,5 @@ bool read_seed(const YamlSource& r, const YAML::Node& n, const std::string& path
 /// Reports every key of `map` not in `known`, with a suggestion or the list of known keys.
 void unknown_keys(const YamlSource& r, const YAML::Node& map, const std::string& base,
                   const std::vector<std::string>& known);
-
-/// Runs `argv` (argv[0] a path) with this process's environment and waits; returns its exit
-/// code, 128 + the signal if a signal ended it, or -1 if it could not start.
-int spawn_and_wait(const std::vector<std::string>& argv);
 
 }  // namespace lida::detail

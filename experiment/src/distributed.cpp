@@ -1,4 +1,4 @@
-#include "lida/distributed.hpp"
+#include "lida/experiment/distributed.hpp"
 
 #include <charconv>
 #include <chrono>

@@ -1,0 +1,56 @@
+#pragma once
+
+// What `lida experiment` and `lida sweep` share: the options both take, the request they fill,
+// the registry they load and Ctrl-C, which stops a run after the trials under way.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <lida/experiment/progress.hpp>
+#include <lida/registry.hpp>
+
+namespace lida::cli {
+
+// The options as typed (CLI11 fills them).
+struct RunOptions {
+  std::string file;
+  std::string out;
+  std::int64_t seed = -1;  // -1: not given
+  std::vector<std::string> sets;
+  unsigned threads = 1;
+  bool mpi = false;
+  bool no_plots = false;
+  std::string progress = "auto";
+};
+
+// The value of --progress (auto, bar, lines, none; the option checks the spelling): auto is a
+// bar when `err` is the terminal's standard error, plain lines otherwise.
+ProgressMode progress_mode(const std::string& choice, std::ostream& err);
+
+// Copies the options into an ExperimentRequest or a SweepRequest (the same fields); `stop` is
+// what Ctrl-C sets.
+template <class Request>
+void fill_request(Request& req, const RunOptions& o, const std::atomic<bool>* stop, std::ostream& err) {
+  req.file = o.file;
+  req.out_dir = o.out;
+  if (o.seed >= 0) req.seed = static_cast<std::uint64_t>(o.seed);
+  req.sets = o.sets;
+  req.threads = o.threads;
+  req.mpi = o.mpi;
+  req.plots = !o.no_plots;
+  req.progress = progress_mode(o.progress, err);
+  req.stop = stop;
+}
+
+// The built-in types and the plugins of LIDA_PLUGIN_PATH.
+Registry command_registry();
+
+// Runs `body` with SIGINT (Ctrl-C) setting the flag it is given instead of ending the process;
+// the previous handler is restored afterwards. Returns what `body` returns.
+int run_interruptible(const std::function<int(const std::atomic<bool>* stop)>& body);
+
+}  // namespace lida::cli

@@ -1,0 +1,43 @@
+#pragma once
+
+// Internal to the experiment library: a run's units over the ranks of an MPI job (--mpi,
+// docs/cluster.md). Every rank prepares the run from the same files; rank 0 hands out the
+// units one at a time and merges every unit's result in unit order, as a single process does.
+
+#include <exception>
+#include <functional>
+#include <ostream>
+
+#include "lida/events.hpp"
+#include "lida/experiment/runner.hpp"
+#include "units.hpp"
+
+namespace lida::detail {
+
+// The exception an error's JSON (as sent between ranks) describes, naming `rank` (if >= 0) as
+// where it happened. A configuration error stays one (exit code 2); anything else becomes a
+// RuntimeError (1).
+std::exception_ptr error_from_json(const Json& j, int rank);
+// `error` with `rank` named in its message.
+std::exception_ptr with_rank(const std::exception_ptr& error, int rank);
+
+// Runs `setup` on every rank, then makes the ranks agree before any unit runs: if it failed
+// anywhere, every rank throws the same failure (rank 0's own, else the lowest failing rank's,
+// naming it), so that rank 0 reports it and every rank exits with the same code.
+void agree_on_setup(const std::function<void()>& setup, const Prepared& p, std::ostream& err);
+
+// Rank 0: runs units on its own workers and hands out units to every rank until none is left
+// or the run stops; returns once every rank's workers ended and their results are in.
+void serve_units(UnitPool& pool);
+
+// Any other rank: runs the units rank 0 hands out and sends their results; returns once its
+// workers ended and rank 0 was told.
+void work_for_rank0(UnitPool& pool, const ExperimentRequest& req);
+
+// Rank 0, at the end: tells the other ranks how the run ended (`error` null: as `outcome` says).
+void send_verdict(const std::exception_ptr& error, const ExperimentOutcome& outcome);
+
+// Any other rank: waits for rank 0's verdict (rank 0 writes the outputs first).
+Json wait_for_verdict();
+
+}  // namespace lida::detail

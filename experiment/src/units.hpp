@@ -1,0 +1,98 @@
+#pragma once
+
+// Internal to the experiment library: the units of a run as the runner (runner.cpp) and the
+// distribution over MPI ranks (mpi_runner.cpp) share them.
+
+#include <atomic>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "lida/agent.hpp"
+#include "lida/events.hpp"
+#include "lida/experiment/experiment_file.hpp"
+#include "lida/experiment/progress.hpp"
+#include "lida/protocol.hpp"
+#include "lida/random.hpp"
+
+namespace lida::detail {
+
+// Thrown out of begin_trial once the run must stop, so that a unit ends after its current
+// trial even if its protocol does not look at interrupted().
+struct UnitStopped {};
+
+struct UnitSlot {
+  std::size_t condition = 0;
+  std::size_t unit = 0;
+  std::map<std::string, std::vector<Json>> tables;
+  std::exception_ptr error;
+  std::string fault;  // a runtime failure that ended the unit under on_fault: continue
+  std::size_t trials_begun = 0;
+  std::size_t trials_done = 0;
+  int rank = 0;  // the MPI rank that ran it
+};
+
+class UnitRunnerImpl final : public UnitRunner {
+ public:
+  UnitRunnerImpl(Agent& agent, Rng rng, std::uint64_t seed, std::size_t condition, const std::string& label,
+                 UnitSlot& slot, std::function<bool()> stop, Progress& progress)
+      : agent_(agent), rng_(rng), seed_(seed), condition_(condition), label_(label), slot_(slot), stop_(std::move(stop)),
+        progress_(progress) {}
+
+  Agent& agent() override { return agent_; }
+  Rng& rng() override { return rng_; }
+  std::uint64_t experiment_seed() const override { return seed_; }
+  std::size_t condition() const override { return condition_; }
+  const std::string& condition_label() const override { return label_; }
+  void begin_trial(const TrialSettings& settings, bool clear_ltm) override {
+    if (stop_()) throw UnitStopped{};
+    if (clear_ltm) clear_long_term_memory(agent_);
+    ++slot_.trials_begun;
+    agent_.reset_trial(settings);
+  }
+  void record(const std::string& table, Json row) override { slot_.tables[table].push_back(std::move(row)); }
+  bool interrupted() const override { return stop_(); }
+  void trial_done() override {
+    ++slot_.trials_done;
+    progress_.add();
+  }
+
+ private:
+  Agent& agent_;
+  Rng rng_;
+  std::uint64_t seed_;
+  std::size_t condition_;
+  const std::string& label_;
+  UnitSlot& slot_;
+  std::function<bool()> stop_;
+  Progress& progress_;
+};
+
+// Everything a run needs before its first unit starts; every rank of a distributed run builds
+// it the same way from the same files.
+struct Prepared {
+  ExperimentSpec spec;
+  std::unique_ptr<Protocol> protocol;
+  std::vector<ConditionConfig> conditions;
+  std::vector<UnitSlot> slots;  // the units, numbered globally in condition order
+  std::size_t trials_total = 0;
+  std::string effective_config;  // the text of effective_config.yaml
+};
+
+// What the units of one run share, whichever process runs them.
+struct UnitPool {
+  std::vector<UnitSlot>& slots;
+  unsigned threads;
+  std::function<void(std::size_t)> run_slot;
+  std::function<bool()> stop;
+  std::atomic<bool>& failed;
+  // Rank 0: another rank was interrupted. Other ranks: rank 0 said stop.
+  std::atomic<bool>& stop_elsewhere;
+  Progress& progress;
+};
+
+}  // namespace lida::detail
