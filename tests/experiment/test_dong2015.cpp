@@ -935,3 +935,221 @@ TEST_CASE("dong2015 with the lifting agent: the control runs exp2's sequences wi
     CHECK(c["margin"].is_null() == (c["status"] == "skipped"));
   }
 }
+
+// ---- register.cpp: the manifest and the registration -------------------------------------------
+
+TEST_CASE("dong2015: the registry makes the protocol, and the manifest's check defaults are CheckSettings'",
+          "[experiment][dong2015]") {
+  Registry reg = experiment_registry();
+  const RegisteredType* t = reg.find("dong2015");
+  REQUIRE(t != nullptr);
+  CHECK(t->manifest.kind == TypeKind::Protocol);
+  REQUIRE(t->make_protocol);
+  CHECK(dynamic_cast<Dong2015Protocol*>(t->make_protocol().get()) != nullptr);
+
+  const Manifest m = Dong2015Protocol::manifest();
+  auto number = [&](const char* name) {
+    const ParamSpec* p = m.find_param(name);
+    REQUIRE(p != nullptr);
+    if (const auto* i = std::get_if<std::int64_t>(&p->default_value)) return static_cast<double>(*i);
+    return std::get<double>(p->default_value);
+  };
+  const CheckSettings s;
+  CHECK(number("overestimation_share") == s.overestimation_share);
+  CHECK(number("decline_ratio") == s.decline_ratio);
+  CHECK(number("eta_low_max") == s.eta_low_max);
+  CHECK(number("eta_high_min") == s.eta_high_min);
+  CHECK(number("fig3_decline_ratio") == s.fig3_decline_ratio);
+  CHECK(number("max_slip_m") == s.max_slip_m);
+  CHECK(number("monotone_tolerance") == s.monotone_tolerance);
+  CHECK(number("early_points") == static_cast<double>(s.early_points));
+  CHECK(number("early_tolerance") == s.early_tolerance);
+  CHECK(number("bootstrap_resamples") == static_cast<double>(s.bootstrap_resamples));
+  CHECK(number("separation_confidence") == s.separation_confidence);
+  CHECK(number("control_flat_ratio") == s.control_flat_ratio);
+  const ParamSpec* window = m.find_param("peak_window");
+  REQUIRE(window != nullptr);
+  CHECK(std::get<std::vector<double>>(window->default_value) == std::vector<double>{s.peak_min, s.peak_max});
+  const ParamSpec* experiments = m.find_param("experiments");
+  REQUIRE(experiments != nullptr);
+  CHECK(std::get<std::vector<std::string>>(experiments->default_value) ==
+        std::vector<std::string>{"exp1", "exp2", "exp2_control"});
+}
+
+// ---- outputs.cpp: the pieces of the files ----------------------------------------------------
+
+TEST_CASE("dong2015: count_trials counts the rows of each experiment, reduced_counts names the small counts",
+          "[experiment][dong2015]") {
+  std::vector<Json> trials{exp1_trial(6, 0.001), exp1_trial(7, 0.001), exp2_trial(0.9, 0, 0, 0.001)};
+  for (int i = 0; i < 3; ++i) {
+    Json r = exp2_trial(0.5, 1, static_cast<std::size_t>(i), 0.002);
+    r["experiment"] = "exp2_control";
+    trials.push_back(r);
+  }
+  trials.push_back(Json{{"error_m", 0.001}});                        // no experiment
+  trials.push_back(Json{{"experiment", 5}, {"error_m", 0.001}});     // not a name
+  trials.push_back(Json{{"experiment", "exp3"}, {"error_m", 0.001}});  // not one of ours
+  const TrialCounts n = count_trials(trials);
+  CHECK(n.exp1 == 2);
+  CHECK(n.exp2 == 1);
+  CHECK(n.exp2_control == 3);
+
+  CHECK(reduced_counts(40, 25, 30).empty());
+  CHECK(reduced_counts(100, 30, 31).empty());
+  CHECK(reduced_counts(4, 25, 3) == std::vector<std::string>{"blocks 4 < 40", "training_trials 3 < 30"});
+  CHECK(reduced_counts(39, 24, 29) ==
+        std::vector<std::string>{"blocks 39 < 40", "sequences 24 < 25", "training_trials 29 < 30"});
+}
+
+TEST_CASE("dong2015: the figure tables and a check as JSON, null where a value is absent", "[experiment][dong2015]") {
+  const std::vector<Fig2Row> fig2{Fig2Row{6, Stat{1, 0.5, std::nullopt}}, Fig2Row{7, Stat{2, 0.25, 0.125}}};
+  CHECK(csv_text("fig2_within_trial.csv", fig2_columns(), fig2_table(fig2)) ==
+        "duration_ticks,mean_error_m,sd_error_m,n\n6,0.5,,1\n7,0.25,0.125,2\n");
+  Fig3Row with_eta;
+  with_eta.switch_rate = 0.9;
+  with_eta.tick = 6;
+  with_eta.error_m = Stat{3, 0.75, 0.5};
+  with_eta.mean_eta = 0.625;
+  with_eta.eta_n = 3;
+  Fig3Row without = with_eta;
+  without.tick = 7;
+  without.error_m = Stat{1, -0.25, std::nullopt};
+  without.mean_eta.reset();
+  CHECK(csv_text("fig3_memory_of_errors.csv", fig3_columns(), fig3_table({with_eta, without})) ==
+        "switch_rate,tick,mean_error_m,sd_error_m,n,mean_eta\n0.9,6,0.75,0.5,3,0.625\n0.9,7,-0.25,,1,\n");
+
+  Check c;
+  c.name = "fig2_peak_window";
+  c.detail = "ours";
+  c.paper = "theirs";
+  CHECK(check_json(c).dump() ==
+        R"({"status":"skipped","passed":null,"margin":null,"margin_unit":"m","detail":"ours","paper":"theirs"})");
+  c.status = Status::kFail;
+  c.margin = -2.0;
+  c.margin_unit = MarginUnit::kTicks;
+  CHECK(check_json(c).dump() ==
+        R"({"status":"fail","passed":false,"margin":-2.0,"margin_unit":"ticks","detail":"ours","paper":"theirs"})");
+  c.status = Status::kPass;
+  c.margin = 0.125;
+  c.margin_unit = MarginUnit::kShare;
+  CHECK(check_json(c)["passed"] == true);
+  CHECK(check_json(c)["margin_unit"] == "share");
+}
+
+namespace {
+
+// A small analysis by hand: Fig. 2 at two durations (1 and 2 mm), one check, one separation pair.
+Analysis small_analysis() {
+  Analysis a;
+  a.fig2 = {Fig2Row{6, Stat{4, 0.001, 0.0005}}, Fig2Row{7, Stat{4, 0.002, 0.0005}}};
+  a.fig2_summary = summarise_fig2(a.fig2, 7);
+  Check c;
+  c.name = "fig2_peak_window";
+  c.status = Status::kFail;
+  c.detail = "peak at t = 7";
+  c.paper = "t = 23";
+  c.margin = -3.0;
+  c.margin_unit = MarginUnit::kTicks;
+  a.checks = {c};
+  a.failed_checks = 1;
+  Separation p;
+  p.label = "(a) 90 % − (b) 70 %";
+  p.rate_high = 0.9;
+  p.rate_low = 0.7;
+  p.sequences_high = 3;
+  p.sequences_low = 2;
+  p.mean_diff = Interval{0.001, 0.0005, 0.0015};
+  p.peak_diff = Interval{0.002, -0.001, 0.003};
+  a.separation = {p};
+  return a;
+}
+
+RunFacts small_facts() {
+  RunFacts f;
+  f.trials = 3;
+  f.probe_rows = 5;
+  f.counts = TrialCounts{2, 1, 0};
+  f.interrupted = true;
+  f.reduced = {"blocks 4 < 40"};
+  f.min_duration = 6;
+  f.max_duration = 7;
+  f.probe_duration = 9;
+  f.training_trials = 3;
+  f.bootstrap_resamples = 10;
+  f.separation_confidence = 0.9;
+  f.bootstrap_seed = 7;
+  return f;
+}
+
+}  // namespace
+
+TEST_CASE("dong2015: summary_json from a hand-made analysis: its keys in order, the facts, nulls without Fig. 2",
+          "[experiment][dong2015]") {
+  const Json s = summary_json(small_analysis(), small_facts());
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : s.items()) keys.push_back(k);
+  CHECK(keys == std::vector<std::string>{"protocol", "interrupted", "trials", "exp1_trials", "exp2_trials",
+                                         "exp2_control_trials", "probe_rows", "reduced_counts", "fig2", "fig3",
+                                         "fig3_separation", "fig3_control", "checks", "checks_passed", "checks_failed",
+                                         "checks_skipped", "passed", "reduced_counts_note"});
+  CHECK(s["trials"] == 3);
+  CHECK(s["exp1_trials"] == 2);
+  CHECK(s["probe_rows"] == 5);
+  CHECK(s["interrupted"] == true);
+  CHECK(s["fig2"]["durations"] == 2);
+  CHECK(s["fig2"]["peak_duration_ticks"] == 7);
+  CHECK(s["fig2"]["peak_error_m"] == 0.002);
+  CHECK(s["fig2"]["error_at_max_duration_m"] == 0.002);
+  CHECK(s["fig2"]["max_duration_to_peak"] == 1.0);
+  CHECK(s["fig3_separation"].dump() ==
+        R"({"resamples":10,"confidence":0.9,"seed":7,"pairs":[{"pair":"(a) 90 % − (b) 70 %","rate_high":0.9,)"
+        R"("rate_low":0.7,"sequences_high":3,"sequences_low":2,"mean_error_diff_m":{"estimate":0.001,"lo":0.0005,)"
+        R"("hi":0.0015},"peak_error_diff_m":{"estimate":0.002,"lo":-0.001,"hi":0.003}}]})");
+  CHECK(s["checks"]["fig2_peak_window"]["margin"] == -3.0);
+  CHECK(s["checks_failed"] == 1);
+  CHECK(s["reduced_counts_note"] ==
+        "the order checks (fig3_peak_order, fig3_mean_order, fig3_separation and fig3_control_flat) are not "
+        "meaningful at this size");
+
+  RunFacts full = small_facts();
+  full.reduced.clear();
+  const Json empty = summary_json(Analysis{}, full);
+  CHECK(empty["fig2"]["peak_duration_ticks"].is_null());
+  CHECK(empty["fig2"]["share_overestimated"].is_null());
+  CHECK(empty["fig3"]["curves"] == Json::array());
+  CHECK(empty["reduced_counts"] == false);
+  CHECK_FALSE(empty.contains("reduced_counts_note"));
+}
+
+TEST_CASE("dong2015: report_markdown from a hand-made analysis", "[experiment][dong2015]") {
+  const std::string md = report_markdown(small_analysis(), small_facts());
+  CHECK(md.rfind("# Dong, Franklin & Agrawal (2015): experiments 1 and 2\n\n"
+                 "3 trials (exp1: 2, exp2: 1, exp2_control: 0), 5 probe samples. **The run was interrupted**: the "
+                 "figures use the completed trials only.\n\n"
+                 "**Result: not passed** (0 passed, 1 failed, 0 skipped).\n\n"
+                 "**Reduced counts** (blocks 4 < 40; the paper: 40 blocks, 25 sequences per rate, 30 training lifts): "
+                 "the order checks fig3_peak_order, fig3_mean_order, fig3_separation and fig3_control_flat are not "
+                 "meaningful at this size.\n\n",
+                 0) == 0);
+  CHECK_THAT(md, Contains("| `fig2_peak_window` | peak at t = 7 | t = 23 | -3 ticks | fail |\n"));
+  CHECK_THAT(md, Contains("| durations | 2 (6–7 ticks) | 60 (6–65) |\n"
+                          "| peak | 2.00 mm at t = 7 | t = 23 |\n"
+                          "| durations overestimated | 100.0 % | overestimation |\n"
+                          "| error at t = 7 | 2.00 mm (1.00 × peak) | declines after the peak |\n"));
+  CHECK_THAT(md, Contains("\n## Fig. 3: estimation with different memories of errors (exp2)\n\nNo exp2 probe data.\n"));
+  CHECK_THAT(md, Contains("with 90 % percentile intervals from 10 bootstrap resamples of each rate's sequences (with "
+                          "replacement; seed 7).\n\n"));
+  CHECK_THAT(md, Contains("| (a) 90 % − (b) 70 % | 3, 2 | 1.000 mm | [0.500 mm, 1.500 mm] | 2.000 mm | [-1.000 mm, "
+                          "3.000 mm] |\n"));
+  const std::string end = "## Control: exp2's sequences with η fixed at 1 (exp2_control)\n\nNo exp2_control probe data.\n";
+  CHECK(md.substr(md.size() - end.size()) == end);
+
+  RunFacts plain = small_facts();
+  plain.reduced.clear();
+  plain.interrupted = false;
+  const std::string none = report_markdown(Analysis{}, plain);
+  CHECK(none.find("Reduced counts") == std::string::npos);
+  CHECK(none.find("interrupted") == std::string::npos);
+  CHECK_THAT(none, Contains("## Fig. 2: estimation without memory of errors (exp1)\n\nNo exp1 data.\n"));
+  CHECK(none.find("Separation of adjacent curves") == std::string::npos);
+}

@@ -15,7 +15,10 @@
 //    and trial seeds, and η fixed at 1; if the memory of errors orders the curves, the control's
 //    curves lie close together.
 //
-// The analysis below is pure (tables in, figures and checks out) so that tests can call it.
+// The analysis below is pure (tables in, figures and checks out) so that tests can call it. Each
+// section names the source file that defines it: src/trials.cpp runs the trials and records the
+// tables, src/analysis.cpp aggregates them into the figures, src/checks.cpp judges the figures,
+// src/outputs.cpp writes the files, src/register.cpp holds the manifest and the registration.
 
 #include <cstddef>
 #include <cstdint>
@@ -30,6 +33,8 @@
 
 namespace lida::dong2015 {
 
+// ---- the tables and their files (src/outputs.cpp) ----------------------------------------------
+
 // The columns of trials.csv, fig2_within_trial.csv, fig3_memory_of_errors.csv (and
 // fig3_control.csv) and the probe table.
 const std::vector<std::string>& trial_columns();
@@ -37,7 +42,7 @@ const std::vector<std::string>& fig2_columns();
 const std::vector<std::string>& fig3_columns();
 const std::vector<std::string>& probe_columns();
 
-// ---- the trial schedules -------------------------------------------------------------------
+// ---- the trial schedules (src/trials.cpp) ----------------------------------------------------
 
 // One exp1 block: the durations min … max, each exactly once, in an order shuffled by
 // Fisher–Yates with rng.below().
@@ -57,10 +62,7 @@ inline std::pair<std::size_t, std::size_t> exp2_unit(std::size_t unit, std::size
   return {unit / sequences, unit % sequences};
 }
 
-// "(a) 90 %" for the rate at `index` of switch_rates (letters in list order, as in the paper).
-std::string rate_label(std::size_t index, double switch_rate);
-
-// ---- aggregation ---------------------------------------------------------------------------
+// ---- aggregation (src/analysis.cpp) -----------------------------------------------------------
 
 // A mean and its sample standard deviation (n − 1; absent when n < 2).
 struct Stat {
@@ -93,7 +95,7 @@ struct Fig3Row {
 std::vector<Fig3Row> aggregate_fig3(const std::vector<Json>& probe, const std::vector<double>& rates,
                                     const std::string& experiment = "exp2");
 
-// ---- figures and checks --------------------------------------------------------------------
+// ---- figures (src/analysis.cpp) ---------------------------------------------------------------
 
 struct Fig2Summary {
   std::size_t durations = 0;                // durations with data
@@ -104,6 +106,9 @@ struct Fig2Summary {
   std::optional<double> max_to_peak;        // error_at_max_m / peak_error_m (peak ≠ 0)
 };
 Fig2Summary summarise_fig2(const std::vector<Fig2Row>& rows, std::int64_t max_duration);
+
+// "(a) 90 %" for the rate at `index` of switch_rates (letters in list order, as in the paper).
+std::string rate_label(std::size_t index, double switch_rate);
 
 // One curve of Fig. 3: the probe trials of one switching rate.
 struct Curve {
@@ -120,6 +125,51 @@ struct Curve {
 };
 // The curves of the rates that have data, in the order of `rates`.
 std::vector<Curve> summarise_fig3(const std::vector<Fig3Row>& rows, const std::vector<double>& rates);
+
+// A curve as (x, y) points by increasing x: Fig. 2's durations or a Fig. 3 curve's ticks.
+struct Point {
+  std::int64_t x = 0;
+  double y = 0.0;
+};
+std::vector<Point> fig2_points(const std::vector<Fig2Row>& rows);
+// The points of the curve of `rate` (ticks with data).
+std::vector<Point> fig3_points(const std::vector<Fig3Row>& rows, double rate);
+
+// After the curve's (first) maximum: the largest rise of y above its running minimum since the
+// peak (0 when it never rises).
+struct Rise {
+  std::size_t peak_index = 0;
+  double peak = 0.0;
+  double largest_rise = 0.0;
+  std::int64_t from_x = 0, to_x = 0;  // the running minimum's x and the x of the largest rise
+};
+Rise largest_rise_after_peak(const std::vector<Point>& curve);
+
+// A bootstrap estimate: the value on the data and its percentile interval.
+struct Interval {
+  double estimate = 0.0;
+  double lo = 0.0, hi = 0.0;
+};
+// Two adjacent switching rates (by decreasing rate): the differences higher − lower rate of the
+// curves' mean error (over the ticks) and peak error.
+struct Separation {
+  std::string label;  // "(a) 90 % − (b) 70 %"
+  double rate_high = 0.0, rate_low = 0.0;
+  std::size_t sequences_high = 0, sequences_low = 0;
+  Interval mean_diff, peak_diff;
+};
+// The percentile interval of `values` (sorted in place) at `confidence`, by linear interpolation
+// between order statistics.
+std::pair<double, double> percentile_interval(std::vector<double>& values, double confidence);
+struct CheckSettings;  // the settings of the checks, below; the bootstrap reads its own from it
+// Resamples the probe sequences of every rate (rows of `experiment`) with replacement,
+// `s.bootstrap_resamples` times from Rng(s.bootstrap_seed), recomputes each curve's mean and peak
+// error and the adjacent differences; one Separation per adjacent pair of rates with data, by
+// decreasing rate. Deterministic: the same rows and settings give the same intervals.
+std::vector<Separation> bootstrap_separation(const std::vector<Json>& probe, const std::vector<double>& rates,
+                                             const CheckSettings& s, const std::string& experiment = "exp2");
+
+// ---- checks (src/checks.cpp) ------------------------------------------------------------------
 
 enum class Status { kPass, kFail, kSkipped };
 const char* to_string(Status s);  // "pass", "fail", "skipped"
@@ -168,25 +218,6 @@ Check slip_check(const std::vector<Json>& trials, const CheckSettings& s);
 // (skipped when the curves they compare are missing).
 std::vector<Check> fig3_checks(const std::vector<Curve>& curves, const CheckSettings& s);
 
-// A curve as (x, y) points by increasing x: Fig. 2's durations or a Fig. 3 curve's ticks.
-struct Point {
-  std::int64_t x = 0;
-  double y = 0.0;
-};
-std::vector<Point> fig2_points(const std::vector<Fig2Row>& rows);
-// The points of the curve of `rate` (ticks with data).
-std::vector<Point> fig3_points(const std::vector<Fig3Row>& rows, double rate);
-
-// After the curve's (first) maximum: the largest rise of y above its running minimum since the
-// peak (0 when it never rises).
-struct Rise {
-  std::size_t peak_index = 0;
-  double peak = 0.0;
-  double largest_rise = 0.0;
-  std::int64_t from_x = 0, to_x = 0;  // the running minimum's x and the x of the largest rise
-};
-Rise largest_rise_after_peak(const std::vector<Point>& curve);
-
 // fig2_decline_monotone: the largest rise after the peak is at most monotone_tolerance × the peak;
 // margin monotone_tolerance × peak − the largest rise (skipped without exp1 data).
 Check decline_monotone_check(const std::vector<Point>& fig2, const CheckSettings& s);
@@ -199,28 +230,6 @@ Check overestimation_all_check(const std::string& name, const std::string& paper
                                const std::vector<std::pair<std::string, std::vector<Point>>>& curves,
                                const CheckSettings& s);
 
-// A bootstrap estimate: the value on the data and its percentile interval.
-struct Interval {
-  double estimate = 0.0;
-  double lo = 0.0, hi = 0.0;
-};
-// Two adjacent switching rates (by decreasing rate): the differences higher − lower rate of the
-// curves' mean error (over the ticks) and peak error.
-struct Separation {
-  std::string label;  // "(a) 90 % − (b) 70 %"
-  double rate_high = 0.0, rate_low = 0.0;
-  std::size_t sequences_high = 0, sequences_low = 0;
-  Interval mean_diff, peak_diff;
-};
-// The percentile interval of `values` (sorted in place) at `confidence`, by linear interpolation
-// between order statistics.
-std::pair<double, double> percentile_interval(std::vector<double>& values, double confidence);
-// Resamples the probe sequences of every rate (rows of `experiment`) with replacement,
-// `s.bootstrap_resamples` times from Rng(s.bootstrap_seed), recomputes each curve's mean and peak
-// error and the adjacent differences; one Separation per adjacent pair of rates with data, by
-// decreasing rate. Deterministic: the same rows and settings give the same intervals.
-std::vector<Separation> bootstrap_separation(const std::vector<Json>& probe, const std::vector<double>& rates,
-                                             const CheckSettings& s, const std::string& experiment = "exp2");
 // fig3_separation: every interval's lower bound is above zero; margin: the smallest lower bound.
 Check separation_check(const std::vector<Separation>& pairs, const CheckSettings& s);
 
@@ -230,6 +239,8 @@ Check separation_check(const std::vector<Separation>& pairs, const CheckSettings
 Check control_flat_check(const std::vector<Curve>& curves, const std::vector<Curve>& control, const CheckSettings& s);
 // One sentence on what the control shows, with the numbers ("" without both sets of curves).
 std::string control_sentence(const std::vector<Curve>& curves, const std::vector<Curve>& control, const CheckSettings& s);
+
+// ---- the whole analysis (src/analysis.cpp) ----------------------------------------------------
 
 // Everything write_outputs computes from the tables.
 struct Analysis {
@@ -249,7 +260,44 @@ struct Analysis {
 Analysis analyse(const std::vector<Json>& trials, const std::vector<Json>& probe, const std::vector<double>& rates,
                  std::int64_t max_duration, const CheckSettings& s);
 
-// ---- the protocol --------------------------------------------------------------------------
+// ---- the outputs (src/outputs.cpp) -------------------------------------------------------------
+
+// The trials of each experiment (rows whose `experiment` is exp1, exp2 or exp2_control).
+struct TrialCounts {
+  std::size_t exp1 = 0, exp2 = 0, exp2_control = 0;
+};
+TrialCounts count_trials(const std::vector<Json>& trials);
+
+// The counts below the paper's (40 blocks, 25 sequences, 30 training trials), as "blocks 4 < 40",
+// in that order; the order checks are not meaningful with them.
+std::vector<std::string> reduced_counts(std::int64_t blocks, std::int64_t sequences, std::int64_t training_trials);
+
+// The rows of fig2_within_trial.csv (fig2_columns) and of fig3_memory_of_errors.csv and
+// fig3_control.csv (fig3_columns); an absent SD or mean η is null (an empty cell).
+std::vector<Json> fig2_table(const std::vector<Fig2Row>& rows);
+std::vector<Json> fig3_table(const std::vector<Fig3Row>& rows);
+
+// A check as summary.json holds it: status, passed (null when skipped), margin, margin_unit,
+// detail, paper.
+Json check_json(const Check& c);
+
+// What summary.json and report.md state besides the analysis: the run's counts and the protocol's
+// settings they name.
+struct RunFacts {
+  std::size_t trials = 0, probe_rows = 0;  // rows of the tables trials and probe
+  TrialCounts counts;
+  bool interrupted = false;
+  std::vector<std::string> reduced;  // reduced_counts
+  std::int64_t min_duration = 0, max_duration = 0, probe_duration = 0;
+  std::int64_t training_trials = 0, washout_trials = 0;
+  std::size_t bootstrap_resamples = 0;
+  double separation_confidence = 0.0;
+  std::uint64_t bootstrap_seed = 0;
+};
+Json summary_json(const Analysis& a, const RunFacts& f);
+std::string report_markdown(const Analysis& a, const RunFacts& f);
+
+// ---- the protocol (src/trials.cpp; manifest() in src/register.cpp, write_outputs() in src/outputs.cpp)
 
 enum class Experiment { kExp1, kExp2, kExp2Control };
 
