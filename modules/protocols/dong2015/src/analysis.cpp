@@ -189,6 +189,8 @@ Rise largest_rise_after_peak(const std::vector<Point>& curve) {
   return r;
 }
 
+// ---- the bootstrap of fig3_separation -------------------------------------------------------
+
 std::pair<double, double> percentile_interval(std::vector<double>& values, double confidence) {
   if (values.empty()) return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
   std::sort(values.begin(), values.end());
@@ -321,6 +323,8 @@ std::vector<Separation> bootstrap_separation(const std::vector<Json>& probe, con
   }
   return out;
 }
+
+// ---- the figures and their checks -----------------------------------------------------------
 
 Analysis analyse(const std::vector<Json>& trials, const std::vector<Json>& probe, const std::vector<double>& rates,
                  std::int64_t max_duration, const CheckSettings& s) {
