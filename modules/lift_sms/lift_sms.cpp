@@ -7,7 +7,8 @@
 #include <lida/estimation/error_memory.hpp>
 #include <lida/estimation/learning_rate.hpp>
 #include <lida/plugin.hpp>
-#include <lida/youbot/probe.hpp>
+#include <lida/youbot/body_schema.hpp>
+#include <lida/youbot/probe_plan.hpp>
 
 namespace lida {
 
@@ -300,6 +301,9 @@ class ArmPlan final : public sms::MotorPlan {
 // ---------------------------------------------------------------------------------------------
 
 Manifest LiftSensoryMotorSystem::manifest() {
+  // The body schema's defaults are the youBot world's.
+  const youbot::BodySchema body = youbot::body_schema(youbot::WorldConfig{});
+  const auto list = [](const youbot::Vec3& v) { return std::vector<double>(v.begin(), v.end()); };
   return sms::SensoryMotorSystem::manifest_builder(
              "lida.lift_sms",
              "Sensory-motor system of the paper's lifting agent on the youBot: reach, grip, lift and hold plans on "
@@ -318,23 +322,23 @@ Manifest LiftSensoryMotorSystem::manifest() {
       .param_double("theta", 6.0, 0.0, 100.0, "θ of Eq. 6")
       .param_double("error_threshold", 0.0, 0.0, 1.0, "errors at most this large are not counted in the memory", "m")
       .param_string("urdf", "", "the agent's body schema: the arm's URDF (\"\": the bundled youBot arm)")
-      .param_doubles("arm_base", std::vector<double>{0.0, 0.0, 0.10}, -100.0, 100.0, "believed arm base position", "m")
-      .param_string("tip_link", "gripper_palm_link", "the link the tip is fixed to")
-      .param_doubles("tip_offset", std::vector<double>{0.004, 0.0, 0.092}, -10.0, 10.0, "the tip in the tip link", "m")
-      .param_doubles("servo_kp", std::vector<double>{25.0, 25.0, 15.0, 8.0, 0.3}, 1e-9, 1e9,
+      .param_doubles("arm_base", list(body.arm_base), -100.0, 100.0, "believed arm base position", "m")
+      .param_string("tip_link", body.tip_link, "the link the tip is fixed to")
+      .param_doubles("tip_offset", list(body.tip_offset), -10.0, 10.0, "the tip in the tip link", "m")
+      .param_doubles("servo_kp", body.servo_kp, 1e-9, 1e9,
                      "believed stiffness of each joint servo", "N·m/rad")
       .param_choice("internal_model", "servo_dynamics", {"servo_dynamics", "quasi_static"},
                     "servo_dynamics: the tip follows the command through the servos' stiffness, damping and the "
                     "arm's and believed load's inertia; quasi_static: it sags by the carried weight at once")
-      .param_doubles("servo_kd", std::vector<double>{3.42, 3.15, 2.57, 0.971, 0.0134}, 1e-9, 1e9,
+      .param_doubles("servo_kd", body.servo_kd, 1e-9, 1e9,
                      "believed damping of each joint servo (internal_model: servo_dynamics)", "N·m·s/rad")
       .param_choice("initial_estimate", "sample", {"sample", "initial_sd"},
                     "the trial's first estimate: one proprioceptive sample with its believed noise (P = R; the "
                     "filter then averages the samples while the hand rests) or with P = initial_sd²")
       .param_int("model_substeps", 4, 1, 1000, "integration steps of the servo dynamics per control step")
-      .param_doubles("object_xyz", std::vector<double>{0.22, 0.0, 0.025}, -100.0, 100.0,
+      .param_doubles("object_xyz", list(body.object_xyz), -100.0, 100.0,
                      "where the experimenter places the object (its centre)", "m")
-      .param_doubles("object_size", std::vector<double>{0.02, 0.02, 0.05}, 1e-6, 10.0, "the object's size", "m")
+      .param_doubles("object_size", list(body.object_size), 1e-6, 10.0, "the object's size", "m")
       .param_double("tick_s", 1.0 / 60.0, 1e-6, 10.0, "time of one control step (one agent tick)", "s")
       .param_int("reach_ticks", 120, 1, 1000000, "reach: to the pre-grasp pose above the object", "ticks")
       .param_int("descend_ticks", 60, 1, 1000000, "reach: down to the grasp pose", "ticks")
@@ -382,15 +386,16 @@ void LiftSensoryMotorSystem::configure(const Params& p, Diagnostics& diag) {
     }
     return youbot::Vec3{v[0], v[1], v[2]};
   };
-  youbot::WorldConfig body;
-  if (!p.get_string("urdf").empty()) body.urdf_path = p.get_string("urdf");
-  body.arm_base.xyz = vec3("arm_base");
-  body.tip_link = p.get_string("tip_link");
-  body.tip_offset = vec3("tip_offset");
-  body.object.pose.xyz = vec3("object_xyz");
-  body.object.size = vec3("object_size");
-  body.servo.kp = p.get_doubles("servo_kp");
-  body.servo.kd = p.get_doubles("servo_kd");
+  youbot::BodySchema schema;
+  schema.urdf_path = p.get_string("urdf");
+  schema.arm_base = vec3("arm_base");
+  schema.tip_link = p.get_string("tip_link");
+  schema.tip_offset = vec3("tip_offset");
+  schema.object_xyz = vec3("object_xyz");
+  schema.object_size = vec3("object_size");
+  schema.servo_kp = p.get_doubles("servo_kp");
+  schema.servo_kd = p.get_doubles("servo_kd");
+  const youbot::WorldConfig body = youbot::world_config(schema);
   dynamics_ = p.get_string("internal_model") == "servo_dynamics";
   first_sample_r_ = p.get_string("initial_estimate") == "sample";
   model_substeps_ = static_cast<int>(p.get_int("model_substeps"));

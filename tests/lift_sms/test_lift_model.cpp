@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include <lida/lift_sms.hpp>
-#include <lida/youbot/probe.hpp>
+#include <lida/youbot/probe_plan.hpp>
 
 using Catch::Matchers::Contains;
 

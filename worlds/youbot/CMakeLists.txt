@@ -1,23 +1,20 @@
-# Bullet youBot arm world: a standalone physics library (no framework dependency).
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+# Bullet youBot arm world: a standalone physics library (no framework dependency), on top of
+# the arm's model (model/: URDF, kinematics, parameters; no Bullet).
 find_package(nlohmann_json 3 REQUIRED)
 
+set(LIDA_YOUBOT_URDF ${CMAKE_CURRENT_SOURCE_DIR}/urdf/youbot_arm.urdf)
+add_subdirectory(model)
+
 add_library(lida_youbot
-  src/arm_model.cpp
   src/bullet_scene.cpp
-  src/config.cpp
-  src/kinematics.cpp
   src/probe.cpp
   src/youbot_world.cpp)
 target_include_directories(lida_youbot PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(lida_youbot
-  PUBLIC Eigen3::Eigen
-  PRIVATE PkgConfig::BULLET PkgConfig::URDFDOM nlohmann_json::nlohmann_json)
-target_compile_definitions(lida_youbot PRIVATE
-  LIDA_YOUBOT_DEFAULT_URDF="${CMAKE_CURRENT_SOURCE_DIR}/urdf/youbot_arm.urdf")
+  PUBLIC lida_youbot_model Eigen3::Eigen
+  PRIVATE PkgConfig::BULLET nlohmann_json::nlohmann_json)
 lida_target_defaults(lida_youbot)
 
 # Scripted reach-grasp-lift of 0.1/0.2/0.3 kg; prints the table, writes probe.json.

@@ -2,6 +2,7 @@
 
 #include "lida/youbot/config.hpp"
 #include "lida/youbot/kinematics.hpp"
+#include "lida/youbot/probe_plan.hpp"
 #include "lida/youbot/types.hpp"
 #include "lida/youbot/youbot_world.hpp"
 
@@ -11,35 +12,6 @@
 
 namespace lida::youbot {
 
-/// A scripted reach, grasp and lift, identical for every object mass: joint
-/// waypoints from inverse kinematics on the nominal object pose, joined by
-/// minimum-jerk position-target trajectories, except the lift, which moves the
-/// joints at constant speeds with velocity feed-forward as the lifting agent's
-/// `lift` plan does (8 cm in 100 ticks).
-struct ProbePlan {
-  double settle_s = 0.25;       ///< hold the initial pose
-  double reach_s = 2.0;         ///< initial pose → pre-grasp above the object
-  double descend_s = 1.0;       ///< pre-grasp → grasp
-  double pre_close_s = 0.5;     ///< settle at the grasp pose
-  double close_s = 0.75;        ///< close the gripper and wait
-  double lift_s = 100.0 / 60.0; ///< grasp → lift (the lifting agent's lift_ticks = 100)
-  double hold_s = 1.0;          ///< hold at the top
-  double approach_height = 0.06;  ///< m, pre-grasp tip height above the grasp point
-  double lift_height = 0.08;      ///< m, commanded tip rise
-  std::vector<double> q_start, q_pregrasp, q_grasp, q_lift;  ///< arm joint angles (rad)
-  std::uint64_t response_ticks = 65;  ///< ticks of the lift recorded in ProbeResult::lift_response
-  double tick_s = 0.0;
-  std::uint64_t lift_start_tick = 0;  ///< first tick of the lift
-  std::uint64_t total_ticks = 0;
-
-  /// The command for agent tick `tick` (0-based: the command in force during advance() number tick+1).
-  MotorCommand command(std::uint64_t tick) const;
-};
-
-/// Solves the waypoints for `config` (its object pose and arm); throws
-/// std::runtime_error if inverse kinematics cannot reach them.
-ProbePlan make_probe_plan(const WorldConfig& config);
-
 /// One tick of the lift: where the servos are told to put the tip and where it is.
 struct LiftSample {
   std::int64_t tick = 0;         ///< ticks the lift has acted (1 … response_ticks)
@@ -47,13 +19,6 @@ struct LiftSample {
   double tip_z = 0.0;            ///< m, the true tip height
   double object_z = 0.0;         ///< m, the object's centre
 };
-
-/// Each arm joint's damping ratio ζ = (Kd + b) / (2 √(Kp I)) at `arm_q`, with Kp, Kd the
-/// servo gains, b the URDF joint damping and I the joint's inertia about its axis with the
-/// other joints held (ArmModel::joint_inertia), a payload of `payload_kg` at the tip.
-/// ζ < 1: the joint rings when the load comes on; ζ ≥ 1: it settles without overshoot.
-std::vector<double> servo_damping_ratios(const ArmKinematics& kinematics, const WorldConfig& config,
-                                         const std::vector<double>& arm_q, double payload_kg);
 
 struct ProbeResult {
   double mass = 0.0;              ///< kg

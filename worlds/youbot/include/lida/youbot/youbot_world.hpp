@@ -2,6 +2,7 @@
 
 #include "lida/youbot/config.hpp"
 #include "lida/youbot/kinematics.hpp"
+#include "lida/youbot/motor_command.hpp"
 #include "lida/youbot/types.hpp"
 
 #include <cstdint>
@@ -28,35 +29,6 @@ class SimulationFault : public std::runtime_error {
 
  private:
   std::uint64_t tick_;
-};
-
-enum class JointMode {
-  Position,  ///< compliant position servo (ServoConfig) tracking `position`, feed-forward `velocity`
-  Velocity,  ///< stiff velocity servo: a Bullet joint motor holding `velocity`, at most `torque_limit`
-  Torque,    ///< open loop: applies `torque`
-};
-
-struct JointCommand {
-  JointMode mode = JointMode::Position;
-  double position = 0.0;  ///< rad
-  double velocity = 0.0;  ///< rad/s; the URDF velocity limit caps it
-  double torque = 0.0;    ///< N m
-  /// N m; the actuator never exceeds min(torque_limit, URDF effort).
-  double torque_limit = std::numeric_limits<double>::infinity();
-};
-
-enum class GripperAction { Open, Close };
-
-struct GripperCommand {
-  GripperAction action = GripperAction::Open;
-  /// N per finger; 0 uses GripperConfig::force. Capped by the finger effort.
-  double force = 0.0;
-};
-
-/// One agent tick's motor command; it stays in force until replaced.
-struct MotorCommand {
-  std::vector<JointCommand> joints;  ///< one per arm joint
-  GripperCommand gripper;
 };
 
 struct FingerContact {

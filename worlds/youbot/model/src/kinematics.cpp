@@ -1,6 +1,8 @@
 #include "lida/youbot/kinematics.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace lida::youbot {
@@ -72,6 +74,23 @@ IkResult ArmKinematics::solve_tip_ik(const Eigen::Isometry3d& target, const std:
   arm.q.resize(static_cast<Eigen::Index>(arm_dofs_.size()));
   for (std::size_t k = 0; k < arm_dofs_.size(); ++k) arm.q[static_cast<Eigen::Index>(k)] = full.q[arm_dofs_[k]];
   return arm;
+}
+
+std::vector<double> servo_damping_ratios(const ArmKinematics& kinematics, const WorldConfig& config,
+                                         const std::vector<double>& arm_q, double payload_kg) {
+  const ArmModel& model = kinematics.model();
+  const std::vector<Eigen::Isometry3d> poses = model.link_poses(kinematics.base(), kinematics.full_q(arm_q));
+  const Eigen::Vector3d payload_at = kinematics.tip_pose(arm_q).translation();
+  const Eigen::VectorXd inertia = model.joint_inertia(poses, kinematics.tip_link(), payload_kg, payload_at);
+  std::vector<double> zeta;
+  const std::vector<int>& dofs = kinematics.arm_dofs();
+  for (std::size_t k = 0; k < dofs.size() && k < config.servo.kp.size() && k < config.servo.kd.size(); ++k) {
+    const double b = config.servo.kd[k] + model.dof_joint(dofs[k]).damping;
+    const double stiffness_inertia = config.servo.kp[k] * inertia[dofs[k]];
+    zeta.push_back(stiffness_inertia > 0.0 ? b / (2.0 * std::sqrt(stiffness_inertia))
+                                           : std::numeric_limits<double>::infinity());
+  }
+  return zeta;
 }
 
 }  // namespace lida::youbot

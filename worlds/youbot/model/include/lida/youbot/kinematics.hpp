@@ -51,6 +51,13 @@ class ArmKinematics {
   std::vector<int> finger_dofs_;
 };
 
+/// Each arm joint's damping ratio ζ = (Kd + b) / (2 √(Kp I)) at `arm_q`, with Kp, Kd the
+/// servo gains, b the URDF joint damping and I the joint's inertia about its axis with the
+/// other joints held (ArmModel::joint_inertia), a payload of `payload_kg` at the tip.
+/// ζ < 1: the joint rings when the load comes on; ζ ≥ 1: it settles without overshoot.
+std::vector<double> servo_damping_ratios(const ArmKinematics& kinematics, const WorldConfig& config,
+                                         const std::vector<double>& arm_q, double payload_kg);
+
 /// Isometry from a PoseConfig (URDF roll-pitch-yaw convention: R = Rz(y) Ry(p) Rx(r)).
 Eigen::Isometry3d to_isometry(const PoseConfig& pose);
 
