@@ -1,9 +1,13 @@
-#include <lida/hand1d/internal_model.hpp>
+#include "lida/kalman_sms/internal_model.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
-namespace lida::hand1d {
+namespace lida::kalman_sms {
+
+using hand1d::DiscreteDynamics;
+using hand1d::kPosition;
+using hand1d::kVelocity;
 
 void InternalModelConfig::validate() const {
   believed_body.validate();
@@ -43,4 +47,4 @@ HandFilter::StateMatrix initial_covariance(const InternalModelConfig& model) {
   return P0;
 }
 
-}  // namespace lida::hand1d
+}  // namespace lida::kalman_sms

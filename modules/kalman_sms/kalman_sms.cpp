@@ -83,7 +83,7 @@ void KalmanSensoryMotorSystem::configure(const Params& p, Diagnostics& diag) {
     diag.add(p.error("feedback", policy_ + " learns from the error after each trial: name the feedback channel"));
   try {
     model_.validate();
-    filter_.emplace(hand1d::make_filter_model(model_, dt_), update_);
+    filter_.emplace(kalman_sms::make_filter_model(model_, dt_), update_);
   } catch (const std::exception& e) {
     diag.add(p.error("believed_mass", std::string("invalid internal model: ") + e.what()));
   }
@@ -105,7 +105,7 @@ void KalmanSensoryMotorSystem::configure(const Params& p, Diagnostics& diag) {
 }
 
 void KalmanSensoryMotorSystem::begin_estimate() {
-  filter_->reset(hand1d::HandFilter::State::Zero(), hand1d::initial_covariance(model_));
+  filter_->reset(kalman_sms::HandFilter::State::Zero(), kalman_sms::initial_covariance(model_));
   last_u_ = 0.0;
   last_frame_ = -1;
   steps_ = 0;
@@ -169,13 +169,13 @@ void KalmanSensoryMotorSystem::reset() {
 void KalmanSensoryMotorSystem::efference_copy(const SensoryFrame& frame, const sms::MotorCommands& sent) {
   // Predict with the command that acted since the last step, then correct with the
   // proprioceptive sample if sensory memory holds a new one.
-  hand1d::HandFilter::Input u;
+  kalman_sms::HandFilter::Input u;
   u << last_u_;
   filter_->predict(u);
   double z = std::nan("");
   if (frame.valid() && frame.tick != last_frame_) {
     z = frame.values[measurement_index_];
-    hand1d::HandFilter::Measurement zm;
+    kalman_sms::HandFilter::Measurement zm;
     zm << z;
     filter_->correct(zm, eta_);
     last_frame_ = frame.tick;

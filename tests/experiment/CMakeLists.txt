@@ -3,7 +3,7 @@ if(NOT TARGET lida_framework OR NOT TARGET lida_mod_wolpert1995 OR NOT TARGET li
 endif()
 
 # Test modules (a wrong-mass estimator, a long-term memory), as a plugin that agent files load.
-lida_add_plugin(lida_experiment_fixture SOURCES fixtures/experiment_fixture.cpp LIBS lida_hand1d)
+lida_add_plugin(lida_experiment_fixture SOURCES fixtures/experiment_fixture.cpp LIBS lida_kalman_sms_model)
 set_target_properties(lida_experiment_fixture PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fixtures)
 
 add_executable(lida_experiment_tests

@@ -1,4 +1,4 @@
-#include <lida/hand1d/duration_experiment.hpp>
+#include "duration_experiment.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace lida::hand1d {
+namespace lida::hand1d::test {
 
 MovementOutcome run_movement(PointMassHand& hand, HandFilter& filter,
                              const InternalModelConfig& model, const ForceProfile& force, int steps,
@@ -17,7 +17,7 @@ MovementOutcome run_movement(PointMassHand& hand, HandFilter& filter,
   }
   const double dt = hand.config().dt_s;
   hand.reset();
-  filter.reset(State::Zero(), initial_covariance(model));
+  filter.reset(State::Zero(), kalman_sms::initial_covariance(model));
   HandFilter::Input u;
   HandFilter::Measurement z;
   for (int k = 0; k < steps; ++k) {
@@ -55,7 +55,7 @@ void DurationExperimentConfig::validate() const {
 DurationExperimentResult run_duration_experiment(const DurationExperimentConfig& config) {
   config.validate();
   PointMassHand hand(config.plant);
-  HandFilter filter(make_filter_model(config.model, config.plant.dt_s), config.covariance_update);
+  HandFilter filter(kalman_sms::make_filter_model(config.model, config.plant.dt_s), config.covariance_update);
   std::mt19937_64 duration_rng(config.duration_seed);
   // (0, max] as max − U[0, max).
   std::uniform_real_distribution<double> draw(0.0, config.max_duration_s);
@@ -98,4 +98,4 @@ DurationExperimentResult run_duration_experiment(const DurationExperimentConfig&
   return result;
 }
 
-}  // namespace lida::hand1d
+}  // namespace lida::hand1d::test

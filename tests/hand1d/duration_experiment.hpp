@@ -1,15 +1,23 @@
 #pragma once
 
+// The duration experiment of Wolpert, Ghahramani & Jordan (1995) run directly on the hand and
+// the Kalman SMS's internal model, without the framework: the reference the tests hold the
+// hand and the filter to.
+
 #include <lida/estimation/kalman_filter.hpp>
-#include <lida/hand1d/force_profile.hpp>
-#include <lida/hand1d/internal_model.hpp>
 #include <lida/hand1d/point_mass_hand.hpp>
+#include <lida/kalman_sms/internal_model.hpp>
+
+#include "force_profile.hpp"
 
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
-namespace lida::hand1d {
+namespace lida::hand1d::test {
+
+using kalman_sms::HandFilter;
+using kalman_sms::InternalModelConfig;
 
 // Estimated and actual hand position when a movement is stopped.
 struct MovementOutcome {
@@ -67,4 +75,4 @@ struct DurationExperimentResult {
 // Deterministic: the same config gives bit-identical results.
 DurationExperimentResult run_duration_experiment(const DurationExperimentConfig& config);
 
-}  // namespace lida::hand1d
+}  // namespace lida::hand1d::test

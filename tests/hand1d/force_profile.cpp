@@ -1,9 +1,9 @@
-#include <lida/hand1d/force_profile.hpp>
+#include "force_profile.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
-namespace lida::hand1d {
+namespace lida::hand1d::test {
 
 void ForceProfile::validate() const {
   if (!std::isfinite(force_N)) {
@@ -11,4 +11,4 @@ void ForceProfile::validate() const {
   }
 }
 
-}  // namespace lida::hand1d
+}  // namespace lida::hand1d::test

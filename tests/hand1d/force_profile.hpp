@@ -1,6 +1,6 @@
 #pragma once
 
-namespace lida::hand1d {
+namespace lida::hand1d::test {
 
 // The motor command of a movement that goes on until a stop signal: a constant force, which
 // brings the damped mass to the cruising speed force / b within a few m / b and holds it there.
@@ -13,4 +13,4 @@ struct ForceProfile {
   double operator()(double /*t_s*/) const { return force_N; }
 };
 
-}  // namespace lida::hand1d
+}  // namespace lida::hand1d::test

@@ -1,4 +1,4 @@
-#include <lida/hand1d/duration_experiment.hpp>
+#include "duration_experiment.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -9,6 +9,8 @@
 #include <stdexcept>
 
 using namespace lida::hand1d;
+using namespace lida::hand1d::test;
+using lida::kalman_sms::make_filter_model;
 
 namespace {
 

@@ -1,4 +1,3 @@
-#include <lida/hand1d/internal_model.hpp>
 #include <lida/hand1d/point_mass_hand.hpp>
 
 #include <catch2/catch.hpp>
@@ -62,27 +61,6 @@ TEST_CASE("the same seed gives the same noise and another seed different noise",
   CHECK(a == sensed_positions(config, 200));
   config.seed = 124;
   CHECK(a != sensed_positions(config, 200));
-}
-
-TEST_CASE("the internal model uses the believed body, gain and noises", "[hand1d]") {
-  InternalModelConfig model;
-  model.believed_body = {0.7, 2.0};
-  model.believed_force_gain = 1.2;
-  model.believed_motor_noise_std_N = 0.1;
-  model.believed_sensor_noise_std_m = 0.03;
-  const HandFilter::Model m = make_filter_model(model, 0.01);
-  const DiscreteDynamics d = discretise(model.believed_body, 0.01);
-  CHECK(m.A == d.A);
-  CHECK(m.B.isApprox(1.2 * d.B, 1e-15));
-  CHECK(m.H(0, kPosition) == 1.0);
-  CHECK(m.H(0, kVelocity) == 0.0);
-  CHECK(m.Q.isApprox(0.01 * d.B * d.B.transpose(), 1e-15));
-  CHECK(m.R(0, 0) == Approx(0.0009));
-  const HandFilter::StateMatrix P0 = initial_covariance(model);
-  CHECK(P0(0, 0) == Approx(1e-6));
-  CHECK(P0(0, 1) == 0.0);
-  model.believed_sensor_noise_std_m = 0.0;
-  CHECK_THROWS_AS(make_filter_model(model, 0.01), std::invalid_argument);
 }
 
 TEST_CASE("the plant rejects invalid configurations", "[hand1d]") {

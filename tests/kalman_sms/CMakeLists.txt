@@ -1,7 +1,7 @@
 if(NOT TARGET lida_framework)
   return()
 endif()
-add_executable(lida_kalman_sms_tests test_kalman_sms.cpp)
+add_executable(lida_kalman_sms_tests test_kalman_sms.cpp test_internal_model.cpp)
 target_link_libraries(lida_kalman_sms_tests PRIVATE lida_builtins lida_catch_main lida_mod_kalman_sms)
 lida_target_defaults(lida_kalman_sms_tests)
 catch_discover_tests(lida_kalman_sms_tests TEST_PREFIX "kalman_sms: ")

@@ -86,19 +86,19 @@ TEST_CASE("the estimate follows x⁻ = A x + B u_{t−1}, x = x⁻ + η K (z −
   rig.agent->run_ticks(60);
   // An independent filter with the same internal model, fed the sensed positions and the
   // commands the agent sent.
-  lida::hand1d::InternalModelConfig m;
+  lida::kalman_sms::InternalModelConfig m;
   m.believed_body = {0.7, 2.0};
-  lida::hand1d::HandFilter f(lida::hand1d::make_filter_model(m, 0.01));
-  f.reset(lida::hand1d::HandFilter::State::Zero(), lida::hand1d::initial_covariance(m));
+  lida::kalman_sms::HandFilter f(lida::kalman_sms::make_filter_model(m, 0.01));
+  f.reset(lida::kalman_sms::HandFilter::State::Zero(), lida::kalman_sms::initial_covariance(m));
   double last_u = 0.0, z = 0.0;
   std::vector<double> expected, got;
   for (const auto& e : rig.sink.events) {
     if (e.kind == "sensed") z = e.data["position"];
     if (e.kind == "estimate") {
-      lida::hand1d::HandFilter::Input u;
+      lida::kalman_sms::HandFilter::Input u;
       u << last_u;
       f.predict(u);
-      lida::hand1d::HandFilter::Measurement zm;
+      lida::kalman_sms::HandFilter::Measurement zm;
       zm << z;
       f.correct(zm, 1.0);
       expected.push_back(f.state()(0));

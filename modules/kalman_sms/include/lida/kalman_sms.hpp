@@ -4,7 +4,7 @@
 #include <optional>
 
 #include <lida/estimation/estimation.hpp>
-#include <lida/hand1d/internal_model.hpp>
+#include <lida/kalman_sms/internal_model.hpp>
 #include <lida/sensory_motor/sensory_motor_system.hpp>
 
 namespace lida {
@@ -33,7 +33,7 @@ class KalmanSensoryMotorSystem final : public sms::SensoryMotorSystem {
   std::string summary() const override;
 
   double eta() const { return eta_; }
-  const hand1d::HandFilter& filter() const { return *filter_; }
+  const kalman_sms::HandFilter& filter() const { return *filter_; }
   // The latest estimate of the measured quantity (position).
   double estimate() const { return filter_->state()(0); }
 
@@ -42,9 +42,9 @@ class KalmanSensoryMotorSystem final : public sms::SensoryMotorSystem {
 
  private:
   void begin_estimate();
-  hand1d::InternalModelConfig model_;
+  kalman_sms::InternalModelConfig model_;
   double dt_ = 0.01;
-  std::optional<hand1d::HandFilter> filter_;
+  std::optional<kalman_sms::HandFilter> filter_;
   estimation::CovarianceUpdate update_ = estimation::CovarianceUpdate::kPaper;
   std::string input_, measurement_, feedback_, autostart_, policy_;
   std::size_t input_index_ = 0, measurement_index_ = 0, feedback_index_ = 0;

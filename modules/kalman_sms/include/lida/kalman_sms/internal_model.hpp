@@ -1,9 +1,13 @@
 #pragma once
 
+// The Kalman SMS's internal (forward) model of the 1-D hand of worlds/hand1d: the dynamics of
+// the hand's model library (lida_hand1d_model) with the agent's beliefs in place of the
+// plant's parameters.
+
 #include <lida/estimation/kalman_filter.hpp>
 #include <lida/hand1d/hand_dynamics.hpp>
 
-namespace lida::hand1d {
+namespace lida::kalman_sms {
 
 // Filter over (position, velocity) with one position measurement and one force input.
 using HandFilter = estimation::KalmanFilter<2, 1, 1>;
@@ -14,7 +18,7 @@ using HandFilter = estimation::KalmanFilter<2, 1, 1>;
 struct InternalModelConfig {
   // Believed body; a mass lower than the real one makes the forward model overestimate the
   // acceleration a command produces.
-  BodyParameters believed_body{0.7, 2.0};
+  hand1d::BodyParameters believed_body{0.7, 2.0};
   // Believed force per unit of motor command; above 1 the forward model overestimates the
   // command's effect at every speed.
   double believed_force_gain = 1.0;
@@ -39,4 +43,4 @@ HandFilter::Model make_filter_model(const InternalModelConfig& model, double dt_
 // P0 = diag(σ_p0², σ_v0²).
 HandFilter::StateMatrix initial_covariance(const InternalModelConfig& model);
 
-}  // namespace lida::hand1d
+}  // namespace lida::kalman_sms
