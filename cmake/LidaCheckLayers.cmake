@@ -1,0 +1,72 @@
+# Checks the include rules of cmake/layers.txt (which folders may not include which headers).
+#
+#   cmake -DLIDA_LAYERS_ROOT=<source root> -DLIDA_LAYERS_RULES=<rules file> -DLIDA_LAYERS_RULE=<name>
+#         -P LidaCheckLayers.cmake
+#
+# fails listing every file under the rule's folders with a forbidden #include
+# ("  <file relative to the root>: #include <name> (forbidden: <prefix>)"), or prints how many
+# files it read. A rule name not in the file is an error too, so a renamed rule cannot turn its
+# test into one that checks nothing.
+foreach(v LIDA_LAYERS_ROOT LIDA_LAYERS_RULES LIDA_LAYERS_RULE)
+  if(NOT DEFINED ${v})
+    message(FATAL_ERROR "LidaCheckLayers: -D${v}=... is required")
+  endif()
+endforeach()
+
+file(STRINGS "${LIDA_LAYERS_RULES}" rule_lines REGEX "^[^#].*\\|.*\\|")
+set(folders "")
+set(prefixes "")
+set(found_rule FALSE)
+foreach(line IN LISTS rule_lines)
+  string(REGEX MATCH "^([^|]*)\\|([^|]*)\\|(.*)$" _ "${line}")
+  string(STRIP "${CMAKE_MATCH_1}" name)
+  if(name STREQUAL LIDA_LAYERS_RULE)
+    string(STRIP "${CMAKE_MATCH_2}" folders)
+    string(STRIP "${CMAKE_MATCH_3}" prefixes)
+    separate_arguments(folders UNIX_COMMAND "${folders}")
+    separate_arguments(prefixes UNIX_COMMAND "${prefixes}")
+    set(found_rule TRUE)
+  endif()
+endforeach()
+if(NOT found_rule)
+  message(FATAL_ERROR "LidaCheckLayers: no rule '${LIDA_LAYERS_RULE}' in ${LIDA_LAYERS_RULES}")
+endif()
+
+set(files "")
+foreach(glob IN LISTS folders)
+  file(GLOB dirs LIST_DIRECTORIES true "${LIDA_LAYERS_ROOT}/${glob}")
+  foreach(dir IN LISTS dirs)
+    if(IS_DIRECTORY "${dir}")
+      file(GLOB_RECURSE in_dir LIST_DIRECTORIES false "${dir}/*.cpp" "${dir}/*.hpp" "${dir}/*.h")
+      list(APPEND files ${in_dir})
+    endif()
+  endforeach()
+endforeach()
+list(REMOVE_DUPLICATES files)
+list(SORT files)
+list(LENGTH files file_count)
+if(file_count EQUAL 0)
+  message(FATAL_ERROR "LidaCheckLayers: rule '${LIDA_LAYERS_RULE}': no source files under ${folders} in ${LIDA_LAYERS_ROOT}")
+endif()
+
+set(report "")
+foreach(f IN LISTS files)
+  file(STRINGS "${f}" includes REGEX "^[ \t]*#[ \t]*include[ \t]*[<\"][^>\"]+[>\"]")
+  file(RELATIVE_PATH rel "${LIDA_LAYERS_ROOT}" "${f}")
+  foreach(inc IN LISTS includes)
+    string(REGEX MATCH "[<\"]([^>\"]+)[>\"]" _ "${inc}")
+    set(header "${CMAKE_MATCH_1}")
+    foreach(prefix IN LISTS prefixes)
+      string(FIND "${header}" "${prefix}" at)
+      if(at EQUAL 0)
+        string(APPEND report "  ${rel}: #include ${header} (forbidden: ${prefix})\n")
+        break()
+      endif()
+    endforeach()
+  endforeach()
+endforeach()
+
+if(NOT report STREQUAL "")
+  message(FATAL_ERROR "layers.${LIDA_LAYERS_RULE}: forbidden includes under ${folders}:\n${report}")
+endif()
+message(STATUS "layers.${LIDA_LAYERS_RULE}: ${file_count} files under ${folders}, no forbidden include")
