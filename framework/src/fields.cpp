@@ -120,6 +120,40 @@ std::vector<std::string> Fields::strings(const std::string& key, std::optional<s
   return out;
 }
 
+std::vector<double> Fields::numbers(const std::string& key, std::optional<std::vector<double>> def, double min,
+                                    double max, std::size_t count) {
+  YAML::Node v = get(key, !def.has_value());
+  if (!v.IsDefined()) return def.value_or(std::vector<double>{});
+  const std::string range = "[" + num(min) + ", " + num(max) + "]";
+  const std::string what = count > 0 ? "a list of " + std::to_string(count) + " numbers" : "a list of numbers";
+  if (!v.IsSequence() || (count > 0 && v.size() != count)) {
+    error(v, child(key),
+          "expected " + what + " in " + range + ", got " +
+              (v.IsSequence() ? std::to_string(v.size()) + " entries" : describe_node(v)));
+    return def.value_or(std::vector<double>{});
+  }
+  std::vector<double> out;
+  bool ok = true;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const YAML::Node e = v[i];
+    const std::string at = child(key) + "[" + std::to_string(i) + "]";
+    double d = 0.0;
+    char* end = nullptr;
+    const bool parsed = e.IsScalar() && !e.Scalar().empty() &&
+                        ((d = std::strtod(e.Scalar().c_str(), &end)), end == e.Scalar().c_str() + e.Scalar().size()) &&
+                        std::isfinite(d);
+    if (!parsed) {
+      error(e, at, "expected a number in " + range + ", got " + describe_node(e));
+      ok = false;
+    } else if (d < min || d > max) {
+      error(e, at, "expected a number in " + range + ", got " + num(d));
+      ok = false;
+    }
+    out.push_back(d);
+  }
+  return ok ? out : def.value_or(std::vector<double>{});
+}
+
 YAML::Node Fields::node(const std::string& key) { return get(key, false); }
 
 void Fields::finish() {

@@ -19,6 +19,7 @@ add_executable(lida_framework_tests
   test_cli.cpp
   test_random.cpp
   test_world_signals.cpp
+  test_fields.cpp
   support.cpp)
 target_link_libraries(lida_framework_tests PRIVATE lida_cli_lib lida_catch_main)
 target_compile_definitions(lida_framework_tests PRIVATE

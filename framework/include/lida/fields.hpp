@@ -20,6 +20,7 @@ namespace lida {
 //     Fields f(params, nodes[i], "nodes[" + std::to_string(i) + "]", diag);
 //     std::string label = f.string("label");
 //     double base = f.number("base_level", 0.0, 0.0, 1.0);
+//     std::vector<double> xyz = f.numbers("xyz", std::vector<double>{0, 0, 0}, -1.0, 1.0, 3);
 //     f.finish();
 //   }
 class Fields {
@@ -32,6 +33,11 @@ class Fields {
   std::int64_t integer(const std::string& key, std::optional<std::int64_t> def, std::int64_t min, std::int64_t max);
   bool boolean(const std::string& key, std::optional<bool> def);
   std::vector<std::string> strings(const std::string& key, std::optional<std::vector<std::string>> def = std::nullopt);
+  // A list of numbers, each in [min, max]; `count` > 0 requires exactly that many. Each bad
+  // element is reported at its own position and path (`servo.kp[2]`); on any error the
+  // default comes back whole.
+  std::vector<double> numbers(const std::string& key, std::optional<std::vector<double>> def, double min, double max,
+                              std::size_t count = 0);
   // A sub-node for the caller to read (undefined when absent).
   YAML::Node node(const std::string& key);
   bool has(const std::string& key) const;
