@@ -1,6 +1,7 @@
 #include "lida/youbot/world_adapter.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -26,7 +27,35 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr double kMaxDt = 1.0 / 240.0;
-constexpr std::size_t kJointChannels = 5;  // mode, position, velocity, torque, torque_limit
+
+// The actuator channels of one arm joint, jN.<name>, in channel order: arm joint i's channel k
+// has index i * kJointChannels.size() + k. The one place the order is written.
+enum class JointChannel { Mode, Position, Velocity, Torque, TorqueLimit };
+struct JointChannelSpec {
+  JointChannel channel;
+  const char* name;
+  const char* unit;
+  const char* description;  // after "<URDF joint>: "
+};
+constexpr std::array<JointChannelSpec, 5> kJointChannels{{
+    {JointChannel::Mode, "mode", "", "0 position servo, 1 velocity motor, 2 torque (default 0)"},
+    {JointChannel::Position, "position", "rad", "position-servo target (default: the initial angle)"},
+    {JointChannel::Velocity, "velocity", "rad/s", "velocity-motor target, or the servo's feed-forward speed (default 0)"},
+    {JointChannel::Torque, "torque", "N m", "torque in mode 2 (default 0)"},
+    {JointChannel::TorqueLimit, "torque_limit", "N m",
+     "actuator torque cap, ≥ 0; the URDF effort caps it too (default: the effort)"},
+}};
+
+double channel_value(const JointCommand& j, JointChannel channel) {
+  switch (channel) {
+    case JointChannel::Mode: return j.mode == JointMode::Position ? 0.0 : j.mode == JointMode::Velocity ? 1.0 : 2.0;
+    case JointChannel::Position: return j.position;
+    case JointChannel::Velocity: return j.velocity;
+    case JointChannel::Torque: return j.torque;
+    case JointChannel::TorqueLimit: return j.torque_limit;
+  }
+  return 0.0;
+}
 
 std::string num(double v) {
   std::ostringstream os;
@@ -67,8 +96,8 @@ class ConfigReader {
 
     if (YAML::Node n; group("servo", n)) {
       Fields f(p_, n, "servo", diag_);
-      numbers(f, "kp", c.servo.kp, 0.0, 1e6, 0);
-      numbers(f, "kd", c.servo.kd, 0.0, 1e6, 0);
+      c.servo.kp = f.numbers("kp", c.servo.kp, 0.0, 1e6);
+      c.servo.kd = f.numbers("kd", c.servo.kd, 0.0, 1e6);
       c.servo.gravity_compensation = f.boolean("gravity_compensation", c.servo.gravity_compensation);
       f.finish();
     }
@@ -189,61 +218,23 @@ class ConfigReader {
   }
 
   void pose_param(const std::string& name, PoseConfig& out) {
-    if (YAML::Node n; group(name, n)) {
-      Fields f(p_, n, name, diag_);
-      vec3(f, "xyz", out.xyz, -100.0, 100.0);
-      vec3(f, "rpy", out.rpy, -10.0, 10.0);
-      f.finish();
-    }
+    if (YAML::Node n; group(name, n)) read_pose(n, name, out);
   }
 
   void pose(Fields& parent, const std::string& key, PoseConfig& out) {
-    YAML::Node n = parent.node(key);
-    if (!n.IsDefined()) return;
-    Fields f(p_, n, parent.child(key), diag_);
+    if (const YAML::Node n = parent.node(key); n.IsDefined()) read_pose(n, parent.child(key), out);
+  }
+
+  void read_pose(const YAML::Node& n, const std::string& path, PoseConfig& out) {
+    Fields f(p_, n, path, diag_);
     vec3(f, "xyz", out.xyz, -100.0, 100.0);
     vec3(f, "rpy", out.rpy, -10.0, 10.0);
     f.finish();
   }
 
-  void vec3(Fields& f, const std::string& key, Vec3& out, double min, double max) {
-    std::vector<double> v(out.begin(), out.end());
-    if (numbers(f, key, v, min, max, 3)) std::copy(v.begin(), v.end(), out.begin());
-  }
-
-  // A list of numbers in [min, max]; `exact` > 0 requires that many. Keeps `out` on error.
-  bool numbers(Fields& f, const std::string& key, std::vector<double>& out, double min, double max,
-               std::size_t exact) {
-    YAML::Node n = f.node(key);
-    if (!n.IsDefined()) return false;
-    const std::string path = f.child(key);
-    const std::string range = "[" + num(min) + ", " + num(max) + "]";
-    const std::string what = exact > 0 ? "a list of " + std::to_string(exact) + " numbers" : "a list of numbers";
-    if (!n.IsSequence() || (exact > 0 && n.size() != exact)) {
-      f.error(n, path,
-              "expected " + what + " in " + range + ", got " +
-                  (n.IsSequence() ? std::to_string(n.size()) + " entries" : describe_node(n)));
-      return false;
-    }
-    std::vector<double> v;
-    bool ok = true;
-    for (std::size_t i = 0; i < n.size(); ++i) {
-      const YAML::Node e = n[i];
-      const std::string s = e.IsScalar() ? e.Scalar() : std::string();
-      char* end = nullptr;
-      const double d = s.empty() ? 0.0 : std::strtod(s.c_str(), &end);
-      const std::string at = path + "[" + std::to_string(i) + "]";
-      if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(d)) {
-        f.error(e, at, "expected a number in " + range + ", got " + describe_node(e));
-        ok = false;
-      } else if (d < min || d > max) {
-        f.error(e, at, "expected a number in " + range + ", got " + num(d));
-        ok = false;
-      }
-      v.push_back(d);
-    }
-    if (ok) out = std::move(v);
-    return ok;
+  static void vec3(Fields& f, const std::string& key, Vec3& out, double min, double max) {
+    const std::vector<double> v = f.numbers(key, std::vector<double>(out.begin(), out.end()), min, max, out.size());
+    std::copy(v.begin(), v.end(), out.begin());
   }
 
   const Params& p_;
@@ -495,14 +486,8 @@ void YoubotLidaWorld::build_channels() {
 
   for (std::size_t i = 0; i < arm_joint_names_.size(); ++i) {
     const std::string j = "j" + std::to_string(i + 1);
-    const std::string& urdf = arm_joint_names_[i];
-    actuators_.push_back({j + ".mode", "", urdf + ": 0 position servo, 1 velocity motor, 2 torque (default 0)"});
-    actuators_.push_back({j + ".position", "rad", urdf + ": position-servo target (default: the initial angle)"});
-    actuators_.push_back({j + ".velocity", "rad/s",
-                          urdf + ": velocity-motor target, or the servo's feed-forward speed (default 0)"});
-    actuators_.push_back({j + ".torque", "N m", urdf + ": torque in mode 2 (default 0)"});
-    actuators_.push_back({j + ".torque_limit", "N m",
-                          urdf + ": actuator torque cap, ≥ 0; the URDF effort caps it too (default: the effort)"});
+    for (const JointChannelSpec& c : kJointChannels)
+      actuators_.push_back({j + "." + c.name, c.unit, arm_joint_names_[i] + ": " + c.description});
   }
   actuators_.push_back({"gripper.close", "", "1 closes the fingers, 0 opens them (≥ 0.5 counts as 1; default 0)"});
   actuators_.push_back({"gripper.force", "N", "squeeze per finger, ≥ 0; 0 uses gripper.force of the world (default 0)"});
@@ -670,14 +655,10 @@ void YoubotLidaWorld::set_command_values(const MotorCommand& command) {
   for (std::size_t i = 0; i < command_.joints.size(); ++i) {
     JointCommand& j = command_.joints[i];
     j.torque_limit = std::min(j.torque_limit, efforts_[i]);
-    const double mode = j.mode == JointMode::Position ? 0.0 : j.mode == JointMode::Velocity ? 1.0 : 2.0;
-    actuator_values_[i * kJointChannels + 0] = mode;
-    actuator_values_[i * kJointChannels + 1] = j.position;
-    actuator_values_[i * kJointChannels + 2] = j.velocity;
-    actuator_values_[i * kJointChannels + 3] = j.torque;
-    actuator_values_[i * kJointChannels + 4] = j.torque_limit;
+    for (std::size_t k = 0; k < kJointChannels.size(); ++k)
+      actuator_values_[i * kJointChannels.size() + k] = channel_value(j, kJointChannels[k].channel);
   }
-  const std::size_t arm = command_.joints.size() * kJointChannels;
+  const std::size_t arm = command_.joints.size() * kJointChannels.size();
   actuator_values_[arm] = command_.gripper.action == GripperAction::Close ? 1.0 : 0.0;
   actuator_values_[arm + 1] = command_.gripper.force;
 }
@@ -711,11 +692,11 @@ void YoubotLidaWorld::command(std::size_t index, double value) {
   }
   const std::string& name = actuators_[index].name;
   if (!std::isfinite(value)) throw RuntimeError("youbot world: actuator " + name + " must be finite, got " + num(value));
-  const std::size_t arm = command_.joints.size() * kJointChannels;
+  const std::size_t arm = command_.joints.size() * kJointChannels.size();
   if (index < arm) {
-    JointCommand& j = command_.joints[index / kJointChannels];
-    switch (index % kJointChannels) {
-      case 0: {
+    JointCommand& j = command_.joints[index / kJointChannels.size()];
+    switch (kJointChannels[index % kJointChannels.size()].channel) {
+      case JointChannel::Mode: {
         const double r = std::round(value);
         if (std::abs(value - r) > 1e-9 || r < 0.0 || r > 2.0)
           throw RuntimeError("youbot world: actuator " + name +
@@ -724,10 +705,10 @@ void YoubotLidaWorld::command(std::size_t index, double value) {
         value = r;
         break;
       }
-      case 1: j.position = value; break;
-      case 2: j.velocity = value; break;
-      case 3: j.torque = value; break;
-      default:
+      case JointChannel::Position: j.position = value; break;
+      case JointChannel::Velocity: j.velocity = value; break;
+      case JointChannel::Torque: j.torque = value; break;
+      case JointChannel::TorqueLimit:
         if (value < 0.0) throw RuntimeError("youbot world: actuator " + name + " must be ≥ 0, got " + num(value));
         j.torque_limit = value;
         break;
