@@ -2,6 +2,16 @@ if(NOT TARGET lida_youbot)
   return()
 endif()
 
+# The arm's model alone (no Bullet): the URDF reader and the body schema.
+add_executable(lida_youbot_model_tests
+  test_body_schema.cpp
+  test_urdf.cpp)
+target_link_libraries(lida_youbot_model_tests PRIVATE lida_youbot_model lida_catch_main)
+target_compile_definitions(lida_youbot_model_tests PRIVATE
+  LIDA_YOUBOT_URDF="${PROJECT_SOURCE_DIR}/worlds/youbot/urdf/youbot_arm.urdf")
+lida_target_defaults(lida_youbot_model_tests)
+catch_discover_tests(lida_youbot_model_tests TEST_PREFIX "youbot.")
+
 add_executable(lida_youbot_tests
   test_config.cpp
   test_determinism.cpp
@@ -12,8 +22,7 @@ add_executable(lida_youbot_tests
   test_limits.cpp
   test_sensors.cpp
   test_servo_response.cpp
-  test_state.cpp
-  test_urdf.cpp)
+  test_state.cpp)
 target_link_libraries(lida_youbot_tests PRIVATE lida_youbot lida_catch_main)
 target_compile_definitions(lida_youbot_tests PRIVATE
   LIDA_YOUBOT_URDF="${PROJECT_SOURCE_DIR}/worlds/youbot/urdf/youbot_arm.urdf")
