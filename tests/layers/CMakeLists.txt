@@ -21,7 +21,8 @@ set_tests_properties(layers.check_names_a_forbidden_include PROPERTIES
   "layers.worlds_not_modules: forbidden includes under worlds:.*\n    worlds/demo/world.hpp: #include lida/estimation/kalman_filter.hpp \\(forbidden: lida/estimation/\\)\n"
   FAIL_REGULAR_EXPRESSION "lida/world.hpp")
 
-# What a target links, all the way down (its own libraries and theirs), as target names.
+# What a target links, all the way down (its own libraries and theirs), as target names; plain
+# library files and flags are left out.
 function(lida_transitive_links target out)
   set(seen "")
   set(todo ${target})
@@ -51,6 +52,10 @@ function(lida_transitive_links target out)
           set(l ${aliased})
         endif()
         list(APPEND todo ${l})
+      elseif(l MATCHES "::" AND NOT l IN_LIST seen)
+        # An imported target of another directory's scope (e.g. pkg_check_modules there):
+        # named, though its own links cannot be followed from here.
+        list(APPEND seen ${l})
       endif()
     endforeach()
   endwhile()
