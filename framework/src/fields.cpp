@@ -114,7 +114,7 @@ std::vector<double> Fields::numbers(const std::string& key, std::optional<std::v
                                     double max, std::size_t count) {
   YAML::Node v = get(key, !def.has_value());
   if (!v.IsDefined()) return def.value_or(std::vector<double>{});
-  const std::string range = "[" + num(min) + ", " + num(max) + "]";
+  const std::string range = "[" + format_short(min) + ", " + format_short(max) + "]";
   const std::string what = count > 0 ? "a list of " + std::to_string(count) + " numbers" : "a list of numbers";
   if (!v.IsSequence() || (count > 0 && v.size() != count)) {
     error(v, child(key),
@@ -136,7 +136,7 @@ std::vector<double> Fields::numbers(const std::string& key, std::optional<std::v
       error(e, at, "expected a number in " + range + ", got " + describe_node(e));
       ok = false;
     } else if (d < min || d > max) {
-      error(e, at, "expected a number in " + range + ", got " + num(d));
+      error(e, at, "expected a number in " + range + ", got " + format_short(d));
       ok = false;
     }
     out.push_back(d);

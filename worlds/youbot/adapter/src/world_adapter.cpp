@@ -15,6 +15,7 @@
 
 #include <lida/config.hpp>
 #include <lida/fields.hpp>
+#include <lida/format.hpp>
 #include <lida/plugin.hpp>
 #include <lida/random.hpp>
 
@@ -55,13 +56,6 @@ double channel_value(const JointCommand& j, JointChannel channel) {
     case JointChannel::TorqueLimit: return j.torque_limit;
   }
   return 0.0;
-}
-
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(12);
-  os << v;
-  return os.str();
 }
 
 bool given(const YAML::Node& n) { return n.IsDefined() && !n.IsNull(); }
@@ -537,7 +531,7 @@ void YoubotLidaWorld::reset(const TrialSettings& trial) {
       c.object.pose.xyz[1] = value;
     } else if (name == "start.grasped") {
       if (value != 0.0 && value != 1.0)
-        throw ConfigError("youbot world: trial setting start.grasped must be 0 or 1, got " + num(value));
+        throw ConfigError("youbot world: trial setting start.grasped must be 0 or 1, got " + format_short(value));
       grasped = value == 1.0;
     } else {
       const std::string hint = did_you_mean(name, trial_setting_names());
@@ -633,7 +627,7 @@ std::shared_ptr<const YoubotLidaWorld::GraspedStart> YoubotLidaWorld::script_gra
     }
     start->state = script.save_state();
   } catch (const SimulationFault& e) {
-    throw RuntimeError("youbot world (start.grasped, object.mass " + num(c.object.mass) +
+    throw RuntimeError("youbot world (start.grasped, object.mass " + format_short(c.object.mass) +
                        " kg): the scripted reach and grasp failed: " + std::string(e.what()));
   } catch (const std::invalid_argument& e) {
     throw ConfigError(std::string("youbot world: the trial settings give an invalid world: ") + e.what());
@@ -670,11 +664,11 @@ void YoubotLidaWorld::signal(std::size_t index, double value) {
                        std::to_string(signals_.size()) + ": tone, feedback.tip_z)");
   }
   if (index == 0) {
-    if (value != 0.0 && value != 1.0) throw RuntimeError("youbot world: signal tone must be 0 or 1, got " + num(value));
+    if (value != 0.0 && value != 1.0) throw RuntimeError("youbot world: signal tone must be 0 or 1, got " + format_short(value));
     tone_ = value;
   } else {
     if (std::isinf(value))
-      throw RuntimeError("youbot world: signal feedback.tip_z must be finite or NaN (clears it), got " + num(value));
+      throw RuntimeError("youbot world: signal feedback.tip_z must be finite or NaN (clears it), got " + format_short(value));
     feedback_tip_z_ = value;
   }
   // The sensors show it from now on, not only from the next tick.
@@ -691,7 +685,7 @@ void YoubotLidaWorld::command(std::size_t index, double value) {
                        std::to_string(actuators_.size()) + ")");
   }
   const std::string& name = actuators_[index].name;
-  if (!std::isfinite(value)) throw RuntimeError("youbot world: actuator " + name + " must be finite, got " + num(value));
+  if (!std::isfinite(value)) throw RuntimeError("youbot world: actuator " + name + " must be finite, got " + format_short(value));
   const std::size_t arm = command_.joints.size() * kJointChannels.size();
   if (index < arm) {
     JointCommand& j = command_.joints[index / kJointChannels.size()];
@@ -700,7 +694,7 @@ void YoubotLidaWorld::command(std::size_t index, double value) {
         const double r = std::round(value);
         if (std::abs(value - r) > 1e-9 || r < 0.0 || r > 2.0)
           throw RuntimeError("youbot world: actuator " + name +
-                             " must be 0 (position), 1 (velocity) or 2 (torque), got " + num(value));
+                             " must be 0 (position), 1 (velocity) or 2 (torque), got " + format_short(value));
         j.mode = r == 0.0 ? JointMode::Position : r == 1.0 ? JointMode::Velocity : JointMode::Torque;
         value = r;
         break;
@@ -709,14 +703,14 @@ void YoubotLidaWorld::command(std::size_t index, double value) {
       case JointChannel::Velocity: j.velocity = value; break;
       case JointChannel::Torque: j.torque = value; break;
       case JointChannel::TorqueLimit:
-        if (value < 0.0) throw RuntimeError("youbot world: actuator " + name + " must be ≥ 0, got " + num(value));
+        if (value < 0.0) throw RuntimeError("youbot world: actuator " + name + " must be ≥ 0, got " + format_short(value));
         j.torque_limit = value;
         break;
     }
   } else if (index == arm) {
     command_.gripper.action = value >= 0.5 ? GripperAction::Close : GripperAction::Open;
   } else {
-    if (value < 0.0) throw RuntimeError("youbot world: actuator " + name + " must be ≥ 0, got " + num(value));
+    if (value < 0.0) throw RuntimeError("youbot world: actuator " + name + " must be ≥ 0, got " + format_short(value));
     command_.gripper.force = value;
   }
   actuator_values_[index] = value;
@@ -724,7 +718,7 @@ void YoubotLidaWorld::command(std::size_t index, double value) {
 
 void YoubotLidaWorld::fail(const std::string& what) const {
   throw RuntimeError("youbot world (trial seed " + std::to_string(trial_seed_) + ", object.mass " +
-                     num(trial_config_.object.mass) + " kg): " + what);
+                     format_short(trial_config_.object.mass) + " kg): " + what);
 }
 
 void YoubotLidaWorld::advance() {
