@@ -2,8 +2,8 @@
 
 #include <sstream>
 
-#include <lida/config.hpp>
 #include <lida/fields.hpp>
+#include <lida/messages.hpp>
 #include <lida/plugin.hpp>
 
 namespace lida {

@@ -126,7 +126,7 @@ TEST_CASE("missing and unknown start states, keys and transition parts are repor
           "a transition needs `when` (a condition or a list of them) or `after` (ticks in the state), or both"},
          {9, "{when", ".one.layers[0].states.a.transitions[1].to",
           "a transition needs `to`, the state it leads to (one of: a)"},
-         {10, "unless", ".one.layers[0].states.a.transitions[2].unless", "unknown key 'unless'; expected one of: when, after, to"},
+         {10, "unless", ".one.layers[0].states.a.transitions[2].unless", "unknown key 'unless'; expected one of: when after to"},
          {4, "name: l", ".one.layers[0].start", "layer 'l' needs a `start` state (one of: a)"},
          {16, "fast", ".two.layers[0].states.start.command.a", "expected a number, $name or -$name, got \"fast\""},
          {16, "maybe", ".two.layers[0].states.start.done", "expected true or false, got \"maybe\""},

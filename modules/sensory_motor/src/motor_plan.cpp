@@ -7,7 +7,7 @@
 #include <set>
 #include <sstream>
 
-#include <lida/config.hpp>
+#include <lida/messages.hpp>
 
 namespace lida::sms {
 
@@ -254,13 +254,6 @@ std::vector<std::string> names_of(const std::vector<Channel>& cs) {
   return out;
 }
 
-std::string describe_node(const YAML::Node& n) {
-  if (!n || n.IsNull()) return "nothing";
-  if (n.IsScalar()) return "\"" + n.Scalar() + "\"";
-  if (n.IsSequence()) return "a list";
-  return "a map";
-}
-
 class Parser {
  public:
   Parser(const Params& p, const std::vector<Channel>& actuators, const std::vector<Channel>& sensors, Diagnostics& diag)
@@ -294,10 +287,7 @@ class Parser {
     for (auto it = n.begin(); it != n.end(); ++it) {
       const std::string key = it->first.Scalar();
       if (std::find(known.begin(), known.end(), key) != known.end()) continue;
-      std::string msg = "unknown key '" + key + "'";
-      const std::string hint = did_you_mean(key, known);
-      msg += hint.empty() ? "; expected one of: " + join(known) : " (" + hint + ")";
-      error(it->first, path + "." + key, msg);
+      error(it->first, path + "." + key, unknown_key_message(key, known));
     }
     return true;
   }

@@ -13,9 +13,9 @@
 #include <system_error>
 #include <variant>
 
-#include <lida/config.hpp>
 #include <lida/fields.hpp>
 #include <lida/format.hpp>
+#include <lida/messages.hpp>
 #include <lida/plugin.hpp>
 #include <lida/random.hpp>
 
