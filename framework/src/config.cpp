@@ -396,66 +396,60 @@ const ModuleSpec* AgentConfig::find_module(const std::string& n) const {
 
 namespace {
 
-AgentConfig parse_root(YAML::Node root, const std::string& file, const std::vector<Override>& overrides,
-                       Registry& registry) {
-  Diagnostics diag;
-  AgentConfig cfg;
-  cfg.file = file;
-  cfg.base_dir = fs::path(file).parent_path().string();
-  if (cfg.base_dir.empty()) cfg.base_dir = ".";
-  if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
-  Ctx ctx{file, diag, {}};
-  if (root.IsMap()) ctx.overridden = apply_overrides(root, overrides, diag);
+// The agent file's sections, each read into `cfg` with every problem reported into the context.
+// `top` is the file's top-level map: reading a key marks it as known.
 
-  MapReader top(ctx, root, "", false);
-  if (!top.ok()) diag.throw_if_any();
-
+void read_identity(Ctx& ctx, MapReader& top, AgentConfig& cfg) {
   if (auto n = top.get("name")) read_string(ctx, n, "name", cfg.name);
   if (auto n = top.get("description")) read_string(ctx, n, "description", cfg.description);
   if (auto n = top.get("seed")) {
     std::int64_t s = 0;
     if (read_int(ctx, n, "seed", 0, INT64_MAX, s)) cfg.seed = static_cast<std::uint64_t>(s);
   }
-  {
-    MapReader r(ctx, top.get("ticks"), "ticks");
-    if (auto n = r.get("count")) read_int(ctx, n, r.child("count"), 0, INT64_MAX, cfg.ticks.count);
-    if (auto n = r.get("duration_s")) read_double(ctx, n, r.child("duration_s"), 1e-9, 3600, cfg.ticks.duration_s, "[1e-09, 3600]");
-    if (auto n = r.get("real_time_factor"))
-      read_double(ctx, n, r.child("real_time_factor"), 0, 1e6, cfg.ticks.real_time_factor, "[0, 1e+06]");
-    if (auto n = r.get("cycle_event")) read_string(ctx, n, r.child("cycle_event"), cfg.ticks.cycle_event);
-    r.finish();
+}
+
+void read_ticks(Ctx& ctx, MapReader& top, AgentConfig& cfg) {
+  MapReader r(ctx, top.get("ticks"), "ticks");
+  if (auto n = r.get("count")) read_int(ctx, n, r.child("count"), 0, INT64_MAX, cfg.ticks.count);
+  if (auto n = r.get("duration_s")) read_double(ctx, n, r.child("duration_s"), 1e-9, 3600, cfg.ticks.duration_s, "[1e-09, 3600]");
+  if (auto n = r.get("real_time_factor"))
+    read_double(ctx, n, r.child("real_time_factor"), 0, 1e6, cfg.ticks.real_time_factor, "[0, 1e+06]");
+  if (auto n = r.get("cycle_event")) read_string(ctx, n, r.child("cycle_event"), cfg.ticks.cycle_event);
+  r.finish();
+}
+
+void read_logging(Ctx& ctx, MapReader& top, AgentConfig& cfg) {
+  MapReader r(ctx, top.get("logging"), "logging");
+  if (auto n = r.get("level")) {
+    std::string s;
+    if (read_string(ctx, n, r.child("level"), s) && !parse_level(s, cfg.logging.levels.default_level))
+      ctx.error(n, r.child("level"), "expected one of " + std::string(level_names()) + ", got \"" + s + "\"");
   }
-  {
-    MapReader r(ctx, top.get("logging"), "logging");
-    if (auto n = r.get("level")) {
-      std::string s;
-      if (read_string(ctx, n, r.child("level"), s) && !parse_level(s, cfg.logging.levels.default_level))
-        ctx.error(n, r.child("level"), "expected one of " + std::string(level_names()) + ", got \"" + s + "\"");
-    }
-    if (auto n = r.get("loggers")) {
-      if (!n.IsMap()) {
-        ctx.error(n, r.child("loggers"), "expected a map of logger name to level, got " + describe_node(n));
-      } else {
-        for (auto it = n.begin(); it != n.end(); ++it) {
-          const std::string name = it->first.Scalar();
-          const std::string p = r.child("loggers") + "." + name;
-          std::string s;
-          spdlog::level::level_enum lvl{};
-          if (read_string(ctx, it->second, p, s) && !parse_level(s, lvl))
-            ctx.error(it->second, p, "expected one of " + std::string(level_names()) + ", got \"" + s + "\"");
-          else
-            cfg.logging.levels.per_logger[name] = lvl;
-        }
+  if (auto n = r.get("loggers")) {
+    if (!n.IsMap()) {
+      ctx.error(n, r.child("loggers"), "expected a map of logger name to level, got " + describe_node(n));
+    } else {
+      for (auto it = n.begin(); it != n.end(); ++it) {
+        const std::string name = it->first.Scalar();
+        const std::string p = r.child("loggers") + "." + name;
+        std::string s;
+        spdlog::level::level_enum lvl{};
+        if (read_string(ctx, it->second, p, s) && !parse_level(s, lvl))
+          ctx.error(it->second, p, "expected one of " + std::string(level_names()) + ", got \"" + s + "\"");
+        else
+          cfg.logging.levels.per_logger[name] = lvl;
       }
     }
-    if (auto n = r.get("trace_tasks")) {
-      if (!n.IsScalar() || !parse_bool(n.Scalar(), cfg.logging.trace_tasks))
-        ctx.error(n, r.child("trace_tasks"), "expected true or false, got " + describe_node(n));
-    }
-    r.finish();
   }
+  if (auto n = r.get("trace_tasks")) {
+    if (!n.IsScalar() || !parse_bool(n.Scalar(), cfg.logging.trace_tasks))
+      ctx.error(n, r.child("trace_tasks"), "expected true or false, got " + describe_node(n));
+  }
+  r.finish();
+}
 
-  // Plugins first: they add the types the rest of the file may name.
+// Plugins first: they add the types the rest of the file may name.
+void read_plugins(Ctx& ctx, MapReader& top, AgentConfig& cfg, Registry& registry) {
   if (auto n = top.get("plugins")) {
     if (!n.IsSequence()) {
       ctx.error(n, "plugins", "expected a list of plugin names or paths, got " + describe_node(n));
@@ -474,7 +468,9 @@ AgentConfig parse_root(YAML::Node root, const std::string& file, const std::vect
       }
     }
   }
+}
 
+void read_world(Ctx& ctx, MapReader& top, AgentConfig& cfg, const Registry& registry) {
   if (auto n = top.get("world"); n.IsDefined() && !n.IsNull()) {
     MapReader r(ctx, n, "world", false);
     cfg.world.mark = ctx.mark(n, "world");
@@ -490,9 +486,12 @@ AgentConfig parse_root(YAML::Node root, const std::string& file, const std::vect
     }
     r.finish();
   }
+}
 
-  std::map<std::string, std::size_t> module_index;
-  std::vector<YAML::Node> connection_nodes;
+// The modules and, by index, each one's `connections` node (read once every name is known);
+// `module_index` maps a module's name to its index.
+void read_modules(Ctx& ctx, MapReader& top, AgentConfig& cfg, const Registry& registry,
+                  std::map<std::string, std::size_t>& module_index, std::vector<YAML::Node>& connection_nodes) {
   if (auto n = top.get("modules")) {
     if (!n.IsSequence()) {
       ctx.error(n, "modules", "expected a list of modules, got " + describe_node(n));
@@ -530,8 +529,11 @@ AgentConfig parse_root(YAML::Node root, const std::string& file, const std::vect
       }
     }
   }
+}
 
-  // Connections, once every module name is known.
+// Connections, once every module name is known.
+void read_connections(Ctx& ctx, AgentConfig& cfg, const std::map<std::string, std::size_t>& module_index,
+                      const std::vector<YAML::Node>& connection_nodes) {
   for (std::size_t i = 0; i < cfg.modules.size(); ++i) {
     ModuleSpec& m = cfg.modules[i];
     if (m.registered == nullptr) continue;
@@ -607,7 +609,10 @@ AgentConfig parse_root(YAML::Node root, const std::string& file, const std::vect
                      "module '" + m.name + "' (" + man.type + ") is missing its required connection '" + c.name +
                          "' (a module providing '" + c.interface + "': " + c.doc + ")");
   }
+}
 
+void read_tasks(Ctx& ctx, MapReader& top, AgentConfig& cfg, const Registry& registry,
+                const std::map<std::string, std::size_t>& module_index) {
   if (auto n = top.get("tasks")) {
     if (!n.IsSequence()) {
       ctx.error(n, "tasks", "expected a list of tasks, got " + describe_node(n));
@@ -661,6 +666,32 @@ AgentConfig parse_root(YAML::Node root, const std::string& file, const std::vect
       }
     }
   }
+}
+
+AgentConfig parse_root(YAML::Node root, const std::string& file, const std::vector<Override>& overrides,
+                       Registry& registry) {
+  Diagnostics diag;
+  AgentConfig cfg;
+  cfg.file = file;
+  cfg.base_dir = fs::path(file).parent_path().string();
+  if (cfg.base_dir.empty()) cfg.base_dir = ".";
+  if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  Ctx ctx{file, diag, {}};
+  if (root.IsMap()) ctx.overridden = apply_overrides(root, overrides, diag);
+
+  MapReader top(ctx, root, "", false);
+  if (!top.ok()) diag.throw_if_any();
+
+  read_identity(ctx, top, cfg);
+  read_ticks(ctx, top, cfg);
+  read_logging(ctx, top, cfg);
+  read_plugins(ctx, top, cfg, registry);
+  read_world(ctx, top, cfg, registry);
+  std::map<std::string, std::size_t> module_index;
+  std::vector<YAML::Node> connection_nodes;
+  read_modules(ctx, top, cfg, registry, module_index, connection_nodes);
+  read_connections(ctx, cfg, module_index, connection_nodes);
+  read_tasks(ctx, top, cfg, registry, module_index);
   top.finish();
   diag.throw_if_any();
   return cfg;
