@@ -10,6 +10,11 @@
 namespace lida {
 
 namespace {
+// A problem of one entry of the agent file, at the entry.
+Diagnostic located(const SourceMark& m, const std::string& message) {
+  return Diagnostic{m.file, m.line, m.column, m.path, message};
+}
+
 double wall_seconds() {
   using namespace std::chrono;
   return duration<double>(steady_clock::now().time_since_epoch()).count();
@@ -44,7 +49,12 @@ void Agent::Body::command(std::size_t index, double value) {
 
 Agent::Agent(const AgentConfig& config, Registry& registry, spdlog::sink_ptr log_sink)
     : config_(config), rng_(config.seed), tasks_(Rng(config.seed).derive("tasks").next_u64()) {
-  (void)registry;
+  // Modules reach the registry while they are configured, and only then.
+  struct Building {
+    const Registry*& slot;
+    ~Building() { slot = nullptr; }
+  } building{building_registry_};
+  building_registry_ = &registry;
   logs_ = std::make_unique<LogHub>(&clock_, std::move(log_sink));
   logs_->set_levels(config_.logging.levels);
   log_ = logs_->get("lida.agent");
@@ -57,19 +67,35 @@ Agent::Agent(const AgentConfig& config, Registry& registry, spdlog::sink_ptr log
 
   if (config_.world.present) {
     keep(config_.world.registered);
-    world_ = config_.world.registered->make_world();
-    body_.world = world_.get();
-    world_->configure(config_.world.params, diag);
+    try {
+      world_ = config_.world.registered->make_world();
+      body_.world = world_.get();
+      world_->configure(config_.world.params, diag);
+    } catch (const ConfigError&) {
+      throw;
+    } catch (const std::exception& e) {
+      diag.add(located(config_.world.mark, "building world type '" + config_.world.type + "' failed: " + e.what()));
+      diag.throw_if_any();
+    }
   }
 
+  bool made_every_module = true;
   for (const auto& spec : config_.modules) {
     keep(spec.registered);
-    std::unique_ptr<Module> m = spec.registered->make_module();
+    std::unique_ptr<Module> m;
+    try {
+      m = spec.registered->make_module();
+    } catch (const std::exception& e) {
+      diag.add(located(spec.mark, "building module '" + spec.name + "' (type " + spec.type + ") failed: " + e.what()));
+      made_every_module = false;
+      continue;
+    }
     m->attach(std::make_unique<ModuleContext>(*this, spec.name, spec.type));
     by_name_[spec.name] = m.get();
     module_order_.push_back(m.get());
     modules_.push_back(std::move(m));
   }
+  if (!made_every_module) diag.throw_if_any();
   for (std::size_t i = 0; i < config_.modules.size(); ++i) {
     std::map<std::string, std::vector<Module*>> conns;
     for (const auto& b : config_.modules[i].connections)
@@ -77,11 +103,13 @@ Agent::Agent(const AgentConfig& config, Registry& registry, spdlog::sink_ptr log
     modules_[i]->ctx().set_connections(std::move(conns));
   }
   for (std::size_t i = 0; i < modules_.size(); ++i) {
+    const ModuleSpec& spec = config_.modules[i];
     try {
-      modules_[i]->configure(config_.modules[i].params, diag);
+      modules_[i]->configure(spec.params, diag);
     } catch (const ConfigError& e) {
-      const SourceMark& m = config_.modules[i].mark;
-      diag.add(Diagnostic{m.file, m.line, m.column, m.path, e.what()});
+      diag.add(located(spec.mark, e.what()));
+    } catch (const std::exception& e) {
+      diag.add(located(spec.mark, "configuring module '" + spec.name + "' (type " + spec.type + ") failed: " + e.what()));
     }
   }
   for (const auto& spec : config_.tasks) {
@@ -123,7 +151,11 @@ void Agent::create_tasks(Diagnostics& diag) {
     try {
       t = task_factories_[i](TaskArgs{*m, spec.params, diag});
     } catch (const ConfigError& e) {
-      diag.add(Diagnostic{spec.mark.file, spec.mark.line, spec.mark.column, spec.mark.path, e.what()});
+      diag.add(located(spec.mark, e.what()));
+      continue;
+    } catch (const std::exception& e) {
+      diag.add(located(spec.mark, "building task '" + spec.name + "' (type " + spec.type + ") on module '" + spec.module +
+                                      "' failed: " + e.what()));
       continue;
     }
     if (!t) continue;

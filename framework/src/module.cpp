@@ -33,6 +33,12 @@ void ModuleContext::cancel(Task* task) { agent_.tasks().cancel(task); }
 
 Environment* ModuleContext::environment() const { return agent_.environment(); }
 
+const Registry& ModuleContext::registry() const {
+  const Registry* r = agent_.building_registry();
+  if (r == nullptr) throw std::logic_error("module '" + name_ + "': the registry is reachable only in configure()");
+  return *r;
+}
+
 void ModuleContext::emit(const std::string& kind, const std::function<void(Json&)>& fill) {
   agent_.emit(name_, kind, fill);
 }

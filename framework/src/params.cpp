@@ -25,6 +25,7 @@ const char* to_string(TypeKind k) {
     case TypeKind::Task: return "task";
     case TypeKind::World: return "world";
     case TypeKind::Protocol: return "protocol";
+    case TypeKind::Extension: return "extension";
   }
   return "?";
 }

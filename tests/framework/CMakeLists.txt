@@ -5,8 +5,9 @@ endif()
 # Plugins that fail in each way the loader must report.
 lida_add_plugin(lida_fixture_duplicate SOURCES fixtures/duplicate_plugin.cpp)
 lida_add_plugin(lida_fixture_bad_version SOURCES fixtures/bad_version_plugin.cpp)
+lida_add_plugin(lida_fixture_throwing SOURCES fixtures/throwing_plugin.cpp)
 add_library(lida_fixture_no_entry MODULE fixtures/no_entry.cpp)
-foreach(t lida_fixture_duplicate lida_fixture_bad_version lida_fixture_no_entry)
+foreach(t lida_fixture_duplicate lida_fixture_bad_version lida_fixture_no_entry lida_fixture_throwing)
   set_target_properties(${t} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fixtures PREFIX "lib")
 endforeach()
 
@@ -19,6 +20,7 @@ add_executable(lida_framework_tests
   test_cli.cpp
   test_random.cpp
   test_world_signals.cpp
+  test_extensions.cpp
   support.cpp)
 target_link_libraries(lida_framework_tests PRIVATE lida_cli_lib lida_catch_main)
 target_compile_definitions(lida_framework_tests PRIVATE
@@ -27,6 +29,7 @@ target_compile_definitions(lida_framework_tests PRIVATE
   LIDA_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures"
   LIDA_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   LIDA_PLUGIN_DIR="${LIDA_PLUGIN_OUTPUT_DIR}")
-add_dependencies(lida_framework_tests lida demo_pilot lida_fixture_duplicate lida_fixture_bad_version lida_fixture_no_entry)
+add_dependencies(lida_framework_tests lida demo_pilot lida_fixture_duplicate lida_fixture_bad_version lida_fixture_no_entry
+  lida_fixture_throwing)
 lida_target_defaults(lida_framework_tests)
 catch_discover_tests(lida_framework_tests TEST_PREFIX "framework: ")

@@ -95,6 +95,9 @@ class Agent {
   std::string summary() const;
   std::string module_summary(const std::string& name) const;
 
+  // The registry while the constructor builds the agent, else nullptr (ModuleContext::registry).
+  const Registry* building_registry() const { return building_registry_; }
+
  private:
   void create_tasks(Diagnostics& diag);
   void pace();
@@ -106,6 +109,7 @@ class Agent {
   Rng rng_;
   std::vector<std::shared_ptr<PluginLibrary>> libraries_;  // outlive the objects below
   std::vector<TaskFactory> task_factories_;  // copies: the agent may outlive the registry
+  const Registry* building_registry_ = nullptr;
   std::unique_ptr<World> world_;
   // Forwards to world_, writing the commands on the tape while one is recording.
   struct Body final : Environment {

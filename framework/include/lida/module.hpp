@@ -19,6 +19,7 @@ namespace lida {
 
 class Agent;
 class Module;
+class Registry;
 
 // What a module may use of its agent: its connections, its logger and random stream, the
 // task manager (to spawn codelets), the environment (senses and motor plant only) and the
@@ -54,6 +55,11 @@ class ModuleContext {
 
   // The world as the body feels it; nullptr for an agent without a world.
   Environment* environment() const;
+
+  // The registry the agent is built from, for a module that makes extension objects (e.g.
+  // its η policy) while it is configured. Only during configure(): the agent may outlive
+  // the registry (throws std::logic_error afterwards).
+  const Registry& registry() const;
 
   // Emits an event; `fill` writes its data and is called only when someone listens.
   void emit(const std::string& kind, const std::function<void(Json&)>& fill = {});

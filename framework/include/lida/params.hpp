@@ -48,7 +48,8 @@ struct ConnectionSpec {
   std::string doc;
 };
 
-enum class TypeKind { Module, Task, World, Protocol };
+// Extension: a type of an interface a layer above the kernel defines (Registry::add_extension).
+enum class TypeKind { Module, Task, World, Protocol, Extension };
 const char* to_string(TypeKind k);
 
 // What a type declares about itself: drives validation, `lida list` and the docs.
@@ -60,6 +61,7 @@ struct Manifest {
   std::vector<ConnectionSpec> connections;  // modules only
   std::vector<std::string> provides;        // interfaces a module offers to connections
   std::string module_interface;             // tasks: interface their module must provide ("" = any)
+  std::string extension_interface;          // extensions: the interface they implement
 
   const ParamSpec* find_param(const std::string& name) const;
 };
