@@ -5,6 +5,7 @@
 #include "sweep_commands.hpp"
 #include "bench_paper.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <iostream>
@@ -123,7 +124,8 @@ int cmd_validate(const std::string& file, const std::vector<std::string>& sets, 
 void print_manifest(const RegisteredType& t, bool markdown, std::ostream& out) {
   const Manifest& m = t.manifest;
   if (markdown) {
-    out << "### `" << m.type << "` (" << to_string(m.kind) << ")\n\n" << m.doc << "\n\n";
+    out << "### `" << m.type << "` (" << (m.kind == TypeKind::Extension ? m.extension_interface : to_string(m.kind))
+        << ")\n\n" << m.doc << "\n\n";
     if (!m.provides.empty()) {
       out << "Provides:";
       for (const auto& p : m.provides) out << " `" << p << "`";
@@ -168,13 +170,28 @@ void print_manifest(const RegisteredType& t, bool markdown, std::ostream& out) {
 int cmd_list(const std::vector<std::string>& plugins, const std::string& kind, bool markdown, std::ostream& out) {
   Registry reg = make_registry();
   for (const auto& p : plugins) load_plugin(reg, resolve_plugin(p, "."));
-  for (TypeKind k : {TypeKind::Module, TypeKind::Task, TypeKind::World, TypeKind::Protocol}) {
-    if (!kind.empty() && kind != to_string(k)) continue;
-    auto types = reg.of_kind(k);
+  // The kernel's kinds, then every interface that has extension types, as a kind of its own.
+  std::vector<std::pair<std::string, std::vector<const RegisteredType*>>> groups;
+  for (TypeKind k : {TypeKind::Module, TypeKind::Task, TypeKind::World, TypeKind::Protocol})
+    groups.emplace_back(to_string(k), reg.of_kind(k));
+  for (const auto& interface : reg.extension_interfaces()) groups.emplace_back(interface, reg.extensions(interface));
+  if (!kind.empty()) {
+    std::vector<std::string> kinds;
+    for (const auto& [name, types] : groups) kinds.push_back(name);
+    if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end()) {
+      const std::string hint = did_you_mean(kind, kinds);
+      std::string msg = "--kind " + kind + ": no such kind of type (" + (hint.empty() ? "expected one of:" : hint);
+      if (hint.empty())
+        for (const auto& k : kinds) msg += " " + k;
+      throw ConfigError(msg + ")");
+    }
+  }
+  for (const auto& [name, types] : groups) {
+    if (!kind.empty() && kind != name) continue;
     if (markdown)
-      out << "## " << to_string(k) << " types\n\n";
+      out << "## " << name << " types\n\n";
     else
-      out << to_string(k) << " types (" << types.size() << "):\n";
+      out << name << " types (" << types.size() << "):\n";
     for (const auto* t : types) print_manifest(*t, markdown, out);
     if (!markdown) out << "\n";
   }
@@ -210,9 +227,9 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
   std::vector<std::string> lplugins;
   std::string lkind;
   bool lmarkdown = false;
-  auto* list = app.add_subcommand("list", "List every registered module, task and world type with its parameters");
+  auto* list = app.add_subcommand("list", "List every registered type (modules, tasks, worlds, protocols, extensions) with its parameters");
   list->add_option("--plugin", lplugins, "also load this plugin (repeatable)");
-  list->add_option("--kind", lkind, "only this kind")->check(CLI::IsMember({"module", "task", "world", "protocol"}));
+  list->add_option("--kind", lkind, "only this kind: module, task, world, protocol or an extension interface (e.g. lida.eta_policy)");
   list->add_flag("--markdown", lmarkdown, "print Markdown (the configuration reference in docs/)");
 
   auto* bench = app.add_subcommand("bench", "Benchmarks");
@@ -248,7 +265,18 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
     o << format_paper_bench(bench_paper(bpaper, registry));
     return 0;
   });
-  add_world_commands(app, commands);
+  // The world tools `lida world` offers: built in, and those of the LIDA_PLUGIN_PATH plugins
+  // when the command is `lida world` (other commands do not load the plugins twice).
+  Registry world_types;
+  try {
+    register_builtins(world_types);
+    if (!args.empty() && args.front() == "world") load_plugin_path(world_types);
+  } catch (const ConfigError& e) {
+    err << "lida: configuration error" << (e.diagnostics().size() > 1 ? "s" : "") << ":\n";
+    for (const auto& d : e.diagnostics()) err << "  " << d.format() << "\n";
+    return 2;
+  }
+  add_world_commands(app, commands, world_types);
   add_experiment_commands(app, commands);
   add_sweep_commands(app, commands);
 

@@ -1,233 +1,123 @@
 #include "world_commands.hpp"
 
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
-#include <cstring>
-#include <filesystem>
+#include <map>
 #include <memory>
 #include <ostream>
-#include <sstream>
 #include <string>
-#include <system_error>
 #include <vector>
 
 #include <lida/config.hpp>
-#include <lida/plugin.hpp>
-#include <lida/registry.hpp>
-
-#include <lida/youbot/probe.hpp>
-#include <lida/youbot/world_adapter.hpp>
-
-extern char** environ;
+#include <lida/world_tool.hpp>
 
 namespace lida::cli {
 namespace {
 
-namespace fs = std::filesystem;
-
-struct ProbeOptions {
+// The world tools offering one command ("<world type>.<command>"), and its parsed options.
+struct WorldCommand {
+  std::string command;
+  std::vector<const RegisteredType*> tools;
   std::string file;
-  std::string out_dir;
-  std::vector<double> masses;
   std::vector<std::string> sets;
+  std::map<std::string, std::string> values;                // given single-valued options
+  std::map<std::string, std::vector<std::string>> lists;    // given repeatable options
+  std::map<std::string, bool> flags;
+  std::map<std::string, CLI::Option*> options;              // by option name, to see which were given
 };
 
-struct ChildResult {
-  bool started = false;
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-  std::string error;   // why it could not be started
-};
-
-// Runs `argv` without a shell, collecting what it prints.
-ChildResult run_child(const std::vector<std::string>& argv) {
-  ChildResult r;
-  int fds[2];
-  if (pipe(fds) != 0) {
-    r.error = std::strerror(errno);
-    return r;
-  }
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addclose(&actions, fds[0]);
-  posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
-  posix_spawn_file_actions_adddup2(&actions, fds[1], STDERR_FILENO);
-  posix_spawn_file_actions_addclose(&actions, fds[1]);
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  close(fds[1]);
-  if (rc != 0) {
-    close(fds[0]);
-    r.error = std::strerror(rc);
-    return r;
-  }
-  r.started = true;
-  char buf[4096];
-  for (;;) {
-    const ssize_t n = read(fds[0], buf, sizeof buf);
-    if (n > 0) {
-      r.output.append(buf, static_cast<std::size_t>(n));
-    } else if (n < 0 && errno == EINTR) {
-      continue;
-    } else {
-      break;
-    }
-  }
-  close(fds[0]);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-  return r;
+std::string world_type_of(const RegisteredType& tool) {
+  const std::string& name = tool.manifest.type;
+  return name.substr(0, name.rfind('.'));
 }
 
-std::string trimmed(std::string s) {
-  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+// "youbot", "youbot or hand1d": the world types that offer the command.
+std::string offered_by(const WorldCommand& c) {
+  std::string s;
+  for (std::size_t i = 0; i < c.tools.size(); ++i) s += (i == 0 ? "" : " or ") + world_type_of(*c.tools[i]);
   return s;
 }
 
-// Draws a PNG from DIR/probe.json with one of the youBot plot scripts (plot_pose.py,
-// plot_lift_response.py); explains on `err` when it cannot.
-void plot_probe(const std::string& script_name, const std::vector<std::string>& script_args, const std::string& png,
-                std::ostream& out, std::ostream& err) {
-  const std::string name = fs::path(png).filename().string();
-  const char* env = std::getenv("LIDA_PYTHON");
-  const std::string python = env != nullptr && *env != '\0' ? env : "/usr/bin/python3";
-  const std::string script = lida::youbot::find_youbot_data_file(script_name);
-  if (script.empty()) {
-    err << "lida world probe: " << name << " not written: " << script_name << " not found (looked in worlds/youbot/scripts and "
-           "share/lida/youbot)\n";
-    return;
+// The options as a map for validate_params: scalars as given, repeatable options as lists.
+YAML::Node options_node(const WorldCommand& c) {
+  YAML::Node n(YAML::NodeType::Map);
+  for (const auto& [name, option] : c.options) {
+    if (option->count() == 0) continue;
+    if (auto v = c.values.find(name); v != c.values.end()) n[name] = v->second;
+    if (auto vs = c.lists.find(name); vs != c.lists.end()) {
+      YAML::Node list(YAML::NodeType::Sequence);
+      for (const auto& v : vs->second) list.push_back(v);
+      n[name] = list;
+    }
+    if (c.flags.count(name)) n[name] = "true";
   }
-  if (access(python.c_str(), X_OK) != 0) {
-    err << "lida world probe: " << name << " not written: " << python
-        << " not found; install Python 3 with matplotlib (Debian: python3-matplotlib) and run " << script;
-    for (const std::string& a : script_args) err << " " << a;
-    err << "\n";
-    return;
-  }
-  const ChildResult check = run_child({python, "-c", "import matplotlib"});
-  if (!check.started || check.exit_code != 0) {
-    err << "lida world probe: " << name << " not written: " << python
-        << " cannot import matplotlib (Debian: apt-get install python3-matplotlib)"
-        << (check.started ? "" : ": " + check.error) << "\n";
-    return;
-  }
-  std::vector<std::string> argv = {python, script};
-  argv.insert(argv.end(), script_args.begin(), script_args.end());
-  const ChildResult r = run_child(argv);
-  if (!r.started || r.exit_code != 0) {
-    err << "lida world probe: " << name << " not written: " << script << " failed"
-        << (r.started ? " with exit code " + std::to_string(r.exit_code) : ": " + r.error) << "\n"
-        << trimmed(r.output) << "\n";
-    return;
-  }
-  out << "wrote " << png << "\n";
+  return n;
 }
 
-int cmd_probe(const ProbeOptions& o, std::ostream& out, std::ostream& err) {
-  Registry reg;
-  register_builtins(reg);
-  load_plugin_path(reg);
+int run_world_command(const WorldCommand& c, Registry& registry, std::ostream& out, std::ostream& err) {
+  const std::string what = "`lida world " + c.command + "`";
   std::vector<Override> overrides;
-  for (const std::string& s : o.sets) overrides.push_back(parse_override(s));
-  const AgentConfig cfg = load_agent_config(o.file, overrides, reg);
-  if (!cfg.world.present) throw ConfigError(o.file + ": no world section; `lida world probe` needs a youbot world");
-  if (cfg.world.type != "youbot") {
+  for (const std::string& s : c.sets) overrides.push_back(parse_override(s));
+  const AgentConfig cfg = load_agent_config(c.file, overrides, registry);
+  if (!cfg.world.present) throw ConfigError(c.file + ": no world section; " + what + " needs a " + offered_by(c) + " world");
+  const RegisteredType* tool_type = nullptr;
+  for (const RegisteredType* t : c.tools)
+    if (world_type_of(*t) == cfg.world.type) tool_type = t;
+  if (tool_type == nullptr) {
     Diagnostic d{cfg.world.mark.file, cfg.world.mark.line, cfg.world.mark.column, "world.type",
-                 "`lida world probe` runs the youbot world, got world type '" + cfg.world.type + "'"};
+                 what + " runs the " + offered_by(c) + " world, got world type '" + cfg.world.type + "'"};
     throw ConfigError(std::vector<Diagnostic>{d});
   }
   Diagnostics diag;
-  const lida::youbot::WorldConfig config = lida::youbot::world_config_from_params(cfg.world.params, diag);
+  const Params options = validate_params(options_node(c), tool_type->manifest, "lida world " + c.command, "", diag);
   diag.throw_if_any();
-
-  std::vector<double> masses = o.masses.empty() ? std::vector<double>{0.1, 0.2, 0.3} : o.masses;
-  for (double m : masses) {
-    if (!std::isfinite(m) || m <= 0.0 || m > 100.0) {
-      std::ostringstream os;
-      os << "--mass: expected a mass in (0, 100] kg, got " << m;
-      throw ConfigError(os.str());
-    }
-  }
-
-  // One fresh world per mass, so that a fault names the mass it happened with.
-  lida::youbot::ProbeReport report;
-  for (std::size_t i = 0; i < masses.size(); ++i) {
-    lida::youbot::ProbeReport one;
-    try {
-      one = lida::youbot::run_probe(config, {masses[i]});
-    } catch (const lida::youbot::SimulationFault& e) {
-      std::ostringstream os;
-      os << "probe of object.mass " << masses[i] << " kg: " << e.what();
-      throw RuntimeError(os.str());
-    } catch (const std::invalid_argument& e) {
-      throw ConfigError(o.file + ": " + e.what());
-    } catch (const std::exception& e) {
-      std::ostringstream os;
-      os << "probe of object.mass " << masses[i] << " kg: " << e.what();
-      throw RuntimeError(os.str());
-    }
-    if (i == 0) {
-      report = std::move(one);
-    } else {
-      report.results.insert(report.results.end(), one.results.begin(), one.results.end());
-    }
-  }
-
-  out << "probe of " << o.file << " (" << config.urdf_path << "), dt " << config.physics.dt << " s x "
-      << config.physics.substeps_per_tick << " per tick, " << config.physics.solver_iterations
-      << " solver iterations\n";
-  out << lida::youbot::format_probe_table(report);
-
-  if (o.out_dir.empty()) return 0;
-  std::error_code ec;
-  fs::create_directories(o.out_dir, ec);
-  if (ec) throw RuntimeError("cannot create directory " + o.out_dir + ": " + ec.message());
-  const fs::path json = fs::path(o.out_dir) / "probe.json";
-  const fs::path part = fs::path(o.out_dir) / (".probe.json." + std::to_string(getpid()) + ".part");
-  try {
-    lida::youbot::write_probe_json(report, part.string());
-  } catch (const std::exception& e) {
-    fs::remove(part, ec);
-    throw RuntimeError("cannot write " + json.string() + ": " + e.what());
-  }
-  fs::rename(part, json, ec);
-  if (ec) {
-    fs::remove(part, ec);
-    throw RuntimeError("cannot write " + json.string() + ": " + ec.message());
-  }
-  out << "wrote " << json.string() << "\n";
-  const std::string pose_png = (fs::path(o.out_dir) / "pose.png").string();
-  const std::string response_png = (fs::path(o.out_dir) / "lift_response.png").string();
-  plot_probe("plot_pose.py", {json.string(), pose_png}, pose_png, out, err);
-  plot_probe("plot_lift_response.py", {response_png, json.string()}, response_png, out, err);
-  return 0;
+  ExtensionRequest request;
+  request.name = tool_type->manifest.type;
+  request.where = cfg.world.mark;
+  Extension<WorldTool> tool = registry.make_extension<WorldTool>(request, diag);
+  diag.throw_if_any();
+  return tool->run(WorldToolRun{c.file, cfg.world, options, out, err});
 }
 
 }  // namespace
 
-void add_world_commands(CLI::App& app, CommandSet& set) {
-  auto* world = app.add_subcommand("world", "Worlds on their own, without an agent");
+void add_world_commands(CLI::App& app, CommandSet& set, Registry& registry) {
+  auto* world = app.add_subcommand("world", "Worlds on their own, without an agent: the commands their types offer");
   world->require_subcommand(1);
-  auto o = std::make_shared<ProbeOptions>();
-  auto* probe = world->add_subcommand(
-      "probe", "Scripted reach, grasp and lift of each object mass in a youbot world file; prints a table, writes "
-               "DIR/probe.json, DIR/pose.png and DIR/lift_response.png with --out");
-  probe->add_option("file", o->file, "world file (YAML with world: {type: youbot, params: ...})")->required();
-  probe->add_option("--out", o->out_dir, "write probe.json, pose.png and lift_response.png into this directory");
-  probe->add_option("--mass", o->masses, "object mass in kg (repeatable; default 0.1, 0.2, 0.3)");
-  probe->add_option("--set", o->sets, "override a value: key.path=value, e.g. world.params.dt=0.002 (repeatable)");
-  set.add(probe, [o](std::istream&, std::ostream& out, std::ostream& err) { return cmd_probe(*o, out, err); });
+  std::map<std::string, std::shared_ptr<WorldCommand>> commands;
+  for (const RegisteredType* t : registry.extensions(WorldTool::kExtensionInterface)) {
+    const std::string& name = t->manifest.type;
+    const std::size_t dot = name.rfind('.');
+    if (dot == std::string::npos || dot == 0 || dot + 1 == name.size()) continue;  // not "<world type>.<command>"
+    auto& c = commands[name.substr(dot + 1)];
+    if (!c) {
+      c = std::make_shared<WorldCommand>();
+      c->command = name.substr(dot + 1);
+    }
+    c->tools.push_back(t);
+  }
+  for (auto& [command, c] : commands) {
+    const Manifest& first = c->tools.front()->manifest;
+    auto* sub = world->add_subcommand(command, first.doc);
+    sub->add_option("file", c->file, "world file (YAML with world: {type: " + offered_by(*c) + ", params: ...})")
+        ->required();
+    // The options of every world type offering the command; the first one's text for a shared name.
+    for (const RegisteredType* t : c->tools) {
+      for (const ParamSpec& p : t->manifest.params) {
+        const std::string flag = "--" + p.name;
+        if (sub->get_option_no_throw(flag) != nullptr) continue;
+        if (p.type == ParamType::Bool) {
+          c->options[p.name] = sub->add_flag(flag, c->flags[p.name], p.doc);
+        } else if (p.type == ParamType::DoubleList || p.type == ParamType::StringList) {
+          c->options[p.name] = sub->add_option(flag, c->lists[p.name], p.doc);
+        } else {
+          c->options[p.name] = sub->add_option(flag, c->values[p.name], p.doc);
+        }
+      }
+    }
+    sub->add_option("--set", c->sets, "override a value: key.path=value, e.g. world.params.dt=0.002 (repeatable)");
+    set.add(sub, [c, &registry](std::istream&, std::ostream& out, std::ostream& err) {
+      return run_world_command(*c, registry, out, err);
+    });
+  }
 }
 
 }  // namespace lida::cli

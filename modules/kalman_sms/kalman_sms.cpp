@@ -26,9 +26,10 @@ Manifest KalmanSensoryMotorSystem::manifest() {
       .param_string("feedback", "", "sensor channel that shows the true outcome after a trial (\"\": none)")
       .param_choice("covariance_update", "paper", {"paper", "joseph"},
                     "P = (1 − K) P⁻ (the paper's Eq. 5) or the Joseph form for the gain ηK")
-      .param_choice("eta_policy", "memory_of_errors",
-                    {"fixed", "standard", "memory_of_errors", "sign_agreement", "fading_memory"},
-                    "how η is set for a trial (docs/estimator.md)")
+      .param_string("eta_policy", "memory_of_errors",
+                    "how η is set for a trial: a lida.eta_policy type (fixed, standard, memory_of_errors, "
+                    "sign_agreement, fading_memory or a plugin's; docs/estimator.md)")
+      .param_yaml("eta_params", false, "parameters of the eta_policy other than the η keys below")
       .param_double("eta", 1.0, 0.01, 10.0, "η for eta_policy: fixed")
       .param_double("theta", 6.0, 0.0, 100.0, "θ of Eq. 6")
       .param_double("error_threshold", 0.0, 0.0, 1e9, "errors at most this large are not counted", "m")
@@ -51,36 +52,11 @@ void KalmanSensoryMotorSystem::configure(const Params& p, Diagnostics& diag) {
   dt_ = p.get_double("dt");
   update_ = p.get_string("covariance_update") == "joseph" ? estimation::CovarianceUpdate::kJoseph
                                                           : estimation::CovarianceUpdate::kPaper;
-  policy_ = p.get_string("eta_policy");
-  fixed_eta_ = p.get_double("eta");
-  theta_ = p.get_double("theta");
-  threshold_ = p.get_double("error_threshold");
   autostart_ = p.get_string("autostart");
   input_ = p.get_string("input");
   measurement_ = p.get_string("measurement");
   feedback_ = p.get_string("feedback");
-  ltm_ = ctx().connection<LongTermMemory>("long_term_memory");
-  if (policy_ == "memory_of_errors" && ltm_ == nullptr)
-    diag.add(p.error("eta_policy", "memory_of_errors needs the long_term_memory connection (n, s, c live there)"));
-  try {
-    if (policy_ == "sign_agreement") {
-      estimation::SignAgreementConfig c;
-      c.step = p.get_double("sign_step");
-      c.theta = theta_;
-      c.error_threshold = threshold_;
-      own_policy_ = std::make_unique<estimation::SignAgreementPolicy>(c);
-    } else if (policy_ == "fading_memory") {
-      estimation::FadingMemoryConfig c;
-      c.forgetting = p.get_double("forgetting");
-      c.theta = theta_;
-      c.error_threshold = threshold_;
-      own_policy_ = std::make_unique<estimation::FadingMemoryPolicy>(c);
-    }
-  } catch (const std::exception& e) {
-    diag.add(p.error("eta_policy", e.what()));
-  }
-  if (own_policy_ && feedback_.empty())
-    diag.add(p.error("feedback", policy_ + " learns from the error after each trial: name the feedback channel"));
+  policy_.configure(p, ctx(), !feedback_.empty(), diag);
   try {
     model_.validate();
     filter_.emplace(hand1d::make_filter_model(model_, dt_), update_);
@@ -110,17 +86,8 @@ void KalmanSensoryMotorSystem::begin_estimate() {
   last_frame_ = -1;
   steps_ = 0;
   // η is fixed for the whole trial (the paper, Sect. 4.2).
-  if (policy_ == "fixed") {
-    eta_ = fixed_eta_;
-  } else if (policy_ == "standard") {
-    eta_ = 1.0;
-  } else if (own_policy_) {
-    eta_ = own_policy_->eta_for_trial();
-  } else {
-    const auto m = estimation::ErrorCounts::read(*ltm_);
-    eta_ = estimation::learning_rate(m.n, m.s, theta_);
-    ctx().log().debug("trial start: memory of errors n={} s={} → η={:.4f}", m.n, m.s, eta_);
-  }
+  eta_ = policy_.eta_for_trial();
+  if (ctx().log().enabled(spdlog::level::debug)) ctx().log().debug("trial start: {} → η={:.4f}", policy_.describe(), eta_);
   ctx().emit("trial_eta", [&](Json& d) { d["eta"] = eta_; });
 }
 
@@ -138,23 +105,13 @@ void KalmanSensoryMotorSystem::start() {
 }
 
 void KalmanSensoryMotorSystem::stop() {
-  // The trial's end: update the memory of errors from the feedback, when there is one.
-  if (started_ && own_policy_) {
-    const SensoryFrame& frame = sensory_memory()->latest();
-    if (frame.valid()) {
-      const double error = estimate() - frame.values[feedback_index_];
-      own_policy_->end_trial(error);
-      ctx().log().info("trial end: error {:.6f} m; {} → next η={:.4f}", error, policy_, own_policy_->eta_for_trial());
-    }
-  }
-  if (started_ && !feedback_.empty() && policy_ == "memory_of_errors") {
+  // The trial's end: the policy learns from the error shown by the feedback, when there is one.
+  if (started_ && !feedback_.empty() && policy_.learns()) {
     const SensoryFrame& frame = sensory_memory()->latest();
     if (frame.valid()) {
       const double error = estimate() - frame.values[feedback_index_];  // positive: overestimation
-      auto m = estimation::ErrorCounts::read(*ltm_);
-      if (m.record(error, threshold_)) m.write(*ltm_);
-      ctx().log().info("trial end: error {:.6f} m; memory n={} s={} c={}; next η={:.4f}", error, m.n, m.s, m.c,
-                       estimation::learning_rate(m.n, m.s, theta_));
+      policy_.end_trial(error);
+      ctx().log().info("trial end: error {:.6f} m; {}; next η={:.4f}", error, policy_.describe(), policy_.eta_for_trial());
     }
   }
   started_ = false;

@@ -4,8 +4,6 @@
 #include <cmath>
 #include <sstream>
 
-#include <lida/estimation/error_memory.hpp>
-#include <lida/estimation/learning_rate.hpp>
 #include <lida/plugin.hpp>
 #include <lida/youbot/probe.hpp>
 
@@ -312,11 +310,15 @@ Manifest LiftSensoryMotorSystem::manifest() {
       .param_double("initial_sd", 1e-4, 0.0, 1.0, "uncertainty of the tip height when a lift starts from rest (P0)", "m")
       .param_choice("covariance_update", "paper", {"paper", "joseph"},
                     "P = (1 − K) P⁻ (the paper's Eq. 5) or the Joseph form for the gain ηK")
-      .param_choice("eta_policy", "memory_of_errors", {"fixed", "standard", "memory_of_errors"},
-                    "η for a trial: fixed (param eta), standard (1), or from the memory of errors n, s (Eqs. 6–7)")
+      .param_string("eta_policy", "memory_of_errors",
+                    "η for a trial: a lida.eta_policy type: fixed (param eta), standard (1), from the memory of "
+                    "errors n, s (Eqs. 6–7), sign_agreement, fading_memory, or a plugin's")
+      .param_yaml("eta_params", false, "parameters of the eta_policy other than the η keys below")
       .param_double("eta", 1.0, 0.01, 10.0, "η for eta_policy: fixed")
       .param_double("theta", 6.0, 0.0, 100.0, "θ of Eq. 6")
       .param_double("error_threshold", 0.0, 0.0, 1.0, "errors at most this large are not counted in the memory", "m")
+      .param_double("sign_step", 0.1, 1e-6, 1.0, "sign_agreement: change of the sensitivity per error pair")
+      .param_double("forgetting", 0.9, 1e-6, 1.0, "fading_memory: discount λ of n and s per counted error")
       .param_string("urdf", "", "the agent's body schema: the arm's URDF (\"\": the bundled youBot arm)")
       .param_doubles("arm_base", std::vector<double>{0.0, 0.0, 0.10}, -100.0, 100.0, "believed arm base position", "m")
       .param_string("tip_link", "gripper_palm_link", "the link the tip is fixed to")
@@ -357,10 +359,6 @@ void LiftSensoryMotorSystem::configure(const Params& p, Diagnostics& diag) {
   p0_ = p.get_double("initial_sd");
   update_ = p.get_string("covariance_update") == "joseph" ? estimation::CovarianceUpdate::kJoseph
                                                           : estimation::CovarianceUpdate::kPaper;
-  policy_ = p.get_string("eta_policy");
-  fixed_eta_ = p.get_double("eta");
-  theta_ = p.get_double("theta");
-  threshold_ = p.get_double("error_threshold");
   reach_ticks_ = p.get_int("reach_ticks");
   descend_ticks_ = p.get_int("descend_ticks");
   settle_ticks_ = p.get_int("settle_ticks");
@@ -369,9 +367,7 @@ void LiftSensoryMotorSystem::configure(const Params& p, Diagnostics& diag) {
   tone_channel_ = p.get_string("tone");
   feedback_channel_ = p.get_string("feedback");
   const double tick_s = p.get_double("tick_s");
-  ltm_ = ctx().connection<LongTermMemory>("long_term_memory");
-  if (policy_ == "memory_of_errors" && ltm_ == nullptr)
-    diag.add(p.error("eta_policy", "memory_of_errors needs the long_term_memory connection (n, s, c live there)"));
+  policy_.configure(p, ctx(), !feedback_channel_.empty(), diag);
 
   // The body schema and the plan waypoints.
   const auto vec3 = [&](const std::string& key) {
@@ -500,24 +496,15 @@ void LiftSensoryMotorSystem::begin_trial_estimate() {
   tone_heard_ = false;
   tone_estimate_ = 0.0;
   last_tone_ = 0.0;
-  double n = 0.0, s = 0.0;
-  if (policy_ == "fixed") {
-    eta_ = fixed_eta_;
-  } else if (policy_ == "standard") {
-    eta_ = 1.0;
-  } else {
-    // η is fixed for the whole trial from the memory read now (the paper, Sect. 4.2).
-    const auto m = estimation::ErrorCounts::read(*ltm_);
-    n = m.n;
-    s = m.s;
-    eta_ = estimation::learning_rate(n, s, theta_);
-  }
-  ctx().log().debug("trial start: {} n={} s={} → η={:.4f}", policy_, n, s, eta_);
+  // η is fixed for the whole trial from the policy's state now (the paper, Sect. 4.2).
+  eta_ = policy_.eta_for_trial();
+  const double n = policy_.state_value("n", 0.0), s = policy_.state_value("s", 0.0);
+  if (ctx().log().enabled(spdlog::level::debug)) ctx().log().debug("trial start: {} → η={:.4f}", policy_.describe(), eta_);
   ctx().emit("trial_eta", [&](Json& d) {
     d["eta"] = eta_;
     d["n"] = n;
     d["s"] = s;
-    d["policy"] = policy_;
+    d["policy"] = policy_.name();
   });
 }
 
@@ -620,26 +607,23 @@ void LiftSensoryMotorSystem::efference_copy(const SensoryFrame& frame, const sms
 }
 
 void LiftSensoryMotorSystem::stop() {
-  // The trial's end: the memory of errors learns from the error at the tone, when the
-  // experimenter has shown the actual tip height.
-  if (started_ && policy_ == "memory_of_errors" && feedback_index_ && tone_heard_) {
+  // The trial's end: the policy learns from the error at the tone, when the experimenter has
+  // shown the actual tip height.
+  if (started_ && policy_.learns() && feedback_index_ && tone_heard_) {
     const SensoryFrame& frame = sensory_memory()->latest();
     const double actual = frame.valid() ? frame.values[*feedback_index_] : std::nan("");
     if (std::isfinite(actual)) {
       const double error = tone_estimate_ - actual;  // positive: overestimation
-      auto m = estimation::ErrorCounts::read(*ltm_);
-      if (m.record(error, threshold_)) m.write(*ltm_);
-      const double next = estimation::learning_rate(m.n, m.s, theta_);
-      ctx().log().info("trial end: error {:.6f} m; memory n={} s={} c={}; next η={:.4f}", error, m.n, m.s, m.c, next);
+      policy_.end_trial(error);
+      const double next = policy_.eta_for_trial();
+      ctx().log().info("trial end: error {:.6f} m; {}; next η={:.4f}", error, policy_.describe(), next);
       ctx().emit("memory_update", [&](Json& d) {
         d["error_m"] = error;
-        d["n"] = m.n;
-        d["s"] = m.s;
-        d["c"] = m.c;
+        for (const auto& [key, value] : policy_.state()) d[key] = value;
         d["next_eta"] = next;
       });
     } else {
-      ctx().log().debug("trial end: no feedback shown, the memory of errors is unchanged");
+      ctx().log().debug("trial end: no feedback shown, the {} policy is unchanged", policy_.name());
     }
   }
   started_ = false;

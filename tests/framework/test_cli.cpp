@@ -145,3 +145,31 @@ TEST_CASE("docs/configuration.md lists exactly what the manifests declare", "[cl
   INFO("regenerate with tools/gen_config_docs.sh");
   CHECK(doc.substr(b + begin.size(), e - b - begin.size()) == body + "\n");
 }
+
+TEST_CASE("a factory that throws is a located configuration error with exit code 2", "[cli][config]") {
+  const std::string plugin = std::string(LIDA_FIXTURE_DIR) + "/liblida_fixture_throwing.so";
+  const std::string cast = lida::test::temp_dir() + "/cast.yaml";
+  lida::test::write_file(cast, "plugins: [" + plugin + "]\nmodules:\n  - {name: m, type: fixture.plain}\ntasks:\n  - {type: fixture.cast, module: m}\n");
+  auto r = run_lida("run " + cast);
+  CHECK(r.exit_code == 2);
+  CHECK(r.err == "lida: configuration error:\n  " + cast +
+                     ":5:5: tasks[0]: building task 'm/fixture.cast' (type fixture.cast) on module 'm' failed: std::bad_cast\n");
+  const std::string broken = lida::test::temp_dir() + "/broken.yaml";
+  lida::test::write_file(broken, "plugins: [" + plugin + "]\nmodules:\n  - {name: m, type: fixture.plain}\n  - name: dev\n    type: fixture.broken\n");
+  auto b = run_lida("validate " + broken);
+  CHECK(b.exit_code == 2);
+  CHECK(b.err == "lida: configuration error:\n  " + broken +
+                     ":4:5: modules[1]: building module 'dev' (type fixture.broken) failed: no device at /dev/fixture\n");
+}
+
+TEST_CASE("lida list shows extension types under their interface, and --kind selects one", "[cli][registry]") {
+  auto r = run_lida("list --kind lida.eta_policy");
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.out, StartsWith("lida.eta_policy types (5):\n  fading_memory  [built-in]\n"));
+  CHECK_THAT(r.out, Contains("  fixed  [built-in]\n      η held at `eta` for every trial\n      eta (number) = 1  [0.01, 10]  η of every trial\n"));
+  auto tools = run_lida("list --kind lida.world_tool");
+  CHECK_THAT(tools.out, StartsWith("lida.world_tool types (1):\n  youbot.probe  [built-in]\n"));
+  auto bad = run_lida("list --kind lida.eta_polcy");
+  CHECK(bad.exit_code == 2);
+  CHECK(bad.err == "lida: configuration error:\n  <input>: --kind lida.eta_polcy: no such kind of type (did you mean 'lida.eta_policy'?)\n");
+}

@@ -175,3 +175,88 @@ TEST_CASE("a policy that learns from errors needs a feedback channel", "[kalman_
                                       reg);
   CHECK_THROWS_WITH(lida::Agent(cfg, reg), Catch::Matchers::Contains("fading_memory learns from the error after each trial"));
 }
+
+namespace {
+
+// The η of each trial (read from the trial_eta events) over `trials` trials with `sets` applied.
+std::vector<double> trial_etas(const std::vector<std::string>& sets, int trials) {
+  lida::Registry reg;
+  lida::register_builtins(reg);
+  reg.add_world(lida::ManifestBuilder("test.hand", lida::TypeKind::World, "test hand"),
+                [] { return std::make_unique<TestHand>(); });
+  std::vector<lida::Override> ovs;
+  for (const auto& s : sets) ovs.push_back(lida::parse_override(s));
+  lida::Agent agent(lida::parse_agent_config(kAgent, "hand.yaml", ovs, reg), reg);
+  Collect sink;
+  agent.add_sink(&sink);
+  for (int trial = 0; trial < trials; ++trial) {
+    agent.run_ticks(40);
+    agent.reset_trial(lida::TrialSettings{});
+  }
+  std::vector<double> etas;
+  for (const auto& e : sink.events)
+    if (e.kind == "trial_eta") etas.push_back(e.data["eta"].get<double>());
+  return etas;
+}
+
+}  // namespace
+
+TEST_CASE("η policies selected by name: fixed, standard and sign_agreement give the hand-computed η", "[kalman_sms][eta]") {
+  // Every trial's error is an overestimate (the believed hand is lighter): the signs agree.
+  CHECK(trial_etas({"modules.sms.params.eta_policy=fixed", "modules.sms.params.eta=0.7"}, 3) ==
+        std::vector<double>{0.7, 0.7, 0.7});
+  CHECK(trial_etas({"modules.sms.params.eta_policy=standard"}, 2) == std::vector<double>{1.0, 1.0});
+  const auto etas = trial_etas({"modules.sms.params.eta_policy=sign_agreement", "modules.sms.params.sign_step=0.25"}, 4);
+  REQUIRE(etas.size() == 4);  // the reset that ends a trial starts the next one
+  // w = 0, 0 (one error, no pair), 0.25, 0.5;  η = 1/(1 + e^(−6 w)) + 0.5
+  CHECK(etas[0] == 1.0);
+  CHECK(etas[1] == 1.0);
+  CHECK(etas[2] == Approx(1.3175745).margin(1e-7));
+  CHECK(etas[3] == Approx(1.4525741).margin(1e-7));
+}
+
+TEST_CASE("fading_memory takes its parameters from the module's keys: n = 1 + λ after two errors", "[kalman_sms][eta]") {
+  // Two overestimates: n = 1, then 0.5·1 + 1 = 1.5; s = 0; t = 1 → η = 1/(1 + e^(−6)) + 0.5.
+  const auto etas = trial_etas({"modules.sms.params.eta_policy=fading_memory", "modules.sms.params.forgetting=0.5"}, 2);
+  REQUIRE(etas.size() == 3);
+  CHECK(etas[0] == 1.0);
+  CHECK(etas[1] == Approx(1.4975274).margin(1e-7));
+  CHECK(etas[2] == Approx(1.4975274).margin(1e-7));
+}
+
+TEST_CASE("an unknown η policy is reported at its key with a suggestion", "[kalman_sms][config]") {
+  lida::Registry reg;
+  lida::register_builtins(reg);
+  reg.add_world(lida::ManifestBuilder("test.hand", lida::TypeKind::World, "test hand"),
+                [] { return std::make_unique<TestHand>(); });
+  std::string text = kAgent;
+  text.replace(text.find("      feedback: feedback\n"), 0, "      eta_policy: memory_of_error\n");
+  auto cfg = lida::parse_agent_config(text, "hand.yaml", {}, reg);
+  try {
+    lida::Agent agent(cfg, reg);
+    FAIL("no error");
+  } catch (const lida::ConfigError& e) {
+    CHECK(std::string(e.what()) ==
+          "hand.yaml:15:19: modules[2].params.eta_policy: unknown lida.eta_policy type 'memory_of_error' (did you mean "
+          "'memory_of_errors'?)");
+  }
+  auto far = lida::parse_agent_config(kAgent, "hand.yaml", {lida::parse_override("modules.sms.params.eta_policy=kalman")}, reg);
+  CHECK_THROWS_WITH(lida::Agent(far, reg),
+                    "--set modules.sms.params.eta_policy=kalman: modules[2].params.eta_policy: unknown lida.eta_policy "
+                    "type 'kalman' (run `lida list --kind lida.eta_policy` to see the registered types)");
+}
+
+TEST_CASE("a policy's parameters come from eta_params, not from both it and the module's keys", "[kalman_sms][config]") {
+  lida::Registry reg;
+  lida::register_builtins(reg);
+  reg.add_world(lida::ManifestBuilder("test.hand", lida::TypeKind::World, "test hand"),
+                [] { return std::make_unique<TestHand>(); });
+  auto twice = lida::parse_agent_config(
+      kAgent, "hand.yaml", {lida::parse_override("modules.sms.params.eta_params={theta: 2.0}")}, reg);
+  CHECK_THROWS_WITH(lida::Agent(twice, reg),
+                    "--set modules.sms.params.eta_params={theta: 2.0}: modules[2].params.eta_params.theta: "
+                    "'memory_of_errors' takes 'theta' from modules[2].params.theta; set it there");
+  auto unknown = lida::parse_agent_config(
+      kAgent, "hand.yaml", {lida::parse_override("modules.sms.params.eta_params={gain: 2.0}")}, reg);
+  CHECK_THROWS_WITH(lida::Agent(unknown, reg), Catch::Matchers::Contains("modules[2].params.eta_params.gain: unknown key 'gain'"));
+}

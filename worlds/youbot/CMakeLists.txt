@@ -39,7 +39,7 @@ install(PROGRAMS scripts/plot_pose.py scripts/plot_lift_response.py DESTINATION 
 # every module. Only with the framework (LIDA_BUILD_FRAMEWORK=ON).
 if(TARGET lida_framework)
   lida_add_module(youbot_world
-    SOURCES adapter/src/world_adapter.cpp
+    SOURCES adapter/src/world_adapter.cpp adapter/src/probe_tool.cpp
     LIBS lida_youbot
     INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/adapter/include)
   target_compile_definitions(lida_mod_youbot_world PRIVATE

@@ -4,6 +4,7 @@
 #include <optional>
 
 #include <lida/estimation/estimation.hpp>
+#include <lida/eta/selection.hpp>
 #include <lida/hand1d/internal_model.hpp>
 #include <lida/sensory_motor/sensory_motor_system.hpp>
 
@@ -19,9 +20,10 @@ namespace lida {
 // through an internal (forward) model built from the agent's beliefs about its body
 // (believed mass and damping), which is a model, not a copy of the plant: any estimation
 // bias comes from the gap between belief and world. η is fixed for a trial: read at the
-// trial's start from the policy (fixed; standard; memory_of_errors with n, s, c read from
-// long-term memory; or the alternatives sign_agreement and fading_memory of the estimator
-// library), and the memory updated at the trial's end from the error between the estimate
+// trial's start from the η policy the agent file selects (a `lida.eta_policy` extension:
+// fixed; standard; memory_of_errors with n, s, c read from long-term memory; the alternatives
+// sign_agreement and fading_memory of the estimator library; or a plugin's, see
+// lida/eta/policy.hpp), which learns at the trial's end from the error between the estimate
 // and the feedback channel, when one is configured.
 class KalmanSensoryMotorSystem final : public sms::SensoryMotorSystem {
  public:
@@ -46,14 +48,13 @@ class KalmanSensoryMotorSystem final : public sms::SensoryMotorSystem {
   double dt_ = 0.01;
   std::optional<hand1d::HandFilter> filter_;
   estimation::CovarianceUpdate update_ = estimation::CovarianceUpdate::kPaper;
-  std::string input_, measurement_, feedback_, autostart_, policy_;
+  std::string input_, measurement_, feedback_, autostart_;
   std::size_t input_index_ = 0, measurement_index_ = 0, feedback_index_ = 0;
-  double fixed_eta_ = 1.0, theta_ = 6.0, threshold_ = 0.0, eta_ = 1.0, last_u_ = 0.0;
+  double eta_ = 1.0, last_u_ = 0.0;
   std::int64_t last_frame_ = -1, steps_ = 0;
-  LongTermMemory* ltm_ = nullptr;
-  // sign_agreement and fading_memory keep their state here, across trial resets, for the
-  // agent's lifetime (one agent per sequence in experiments).
-  std::unique_ptr<estimation::EtaPolicy> own_policy_;
+  // Its state (sign_agreement, fading_memory) survives trial resets, for the agent's lifetime
+  // (one agent per sequence in experiments); memory_of_errors keeps n, s, c in long-term memory.
+  eta::Selection policy_;
   bool started_ = false;
 };
 

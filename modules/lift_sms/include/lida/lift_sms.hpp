@@ -26,6 +26,7 @@
 #include <vector>
 
 #include <lida/estimation/kalman_filter.hpp>
+#include <lida/eta/selection.hpp>
 #include <lida/sensory_motor/sensory_motor_system.hpp>
 #include <lida/youbot/kinematics.hpp>
 
@@ -124,9 +125,8 @@ class LiftSensoryMotorSystem final : public sms::SensoryMotorSystem {
   std::optional<Filter> filter_;
   estimation::CovarianceUpdate update_ = estimation::CovarianceUpdate::kPaper;
   double q_ = 1e-4, r_ = 3e-3, p0_ = 1e-4;
-  std::string policy_ = "memory_of_errors";
-  double fixed_eta_ = 1.0, theta_ = 6.0, threshold_ = 0.0, eta_ = 1.0;
-  LongTermMemory* ltm_ = nullptr;
+  eta::Selection policy_;  // memory_of_errors keeps n, s, c in long-term memory
+  double eta_ = 1.0;
 
   // Plan geometry (joint waypoints from inverse kinematics on the believed object pose).
   std::vector<double> q_pregrasp_, q_grasp_, q_lift_;

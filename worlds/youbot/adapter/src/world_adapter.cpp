@@ -19,6 +19,7 @@
 
 #include "lida/youbot/arm_model.hpp"
 #include "lida/youbot/probe.hpp"
+#include "lida/youbot/probe_tool.hpp"
 
 namespace lida::youbot {
 namespace {
@@ -869,4 +870,5 @@ std::string YoubotLidaWorld::summary() const {
 LIDA_PLUGIN(youbot_world, registry) {
   registry.add_world(lida::youbot::YoubotLidaWorld::manifest(),
                      [] { return std::make_unique<lida::youbot::YoubotLidaWorld>(); });
+  lida::youbot::add_probe_tool(registry);
 }
