@@ -313,12 +313,11 @@ Manifest LiftSensoryMotorSystem::manifest() {
       .param_string("eta_policy", "memory_of_errors",
                     "η for a trial: a lida.eta_policy type: fixed (param eta), standard (1), from the memory of "
                     "errors n, s (Eqs. 6–7), sign_agreement, fading_memory, or a plugin's")
-      .param_yaml("eta_params", false, "parameters of the eta_policy other than the η keys below")
+      .param_yaml("eta_params", false,
+                  "parameters of the eta_policy other than eta, theta and error_threshold (e.g. {sign_step: 0.2})")
       .param_double("eta", 1.0, 0.01, 10.0, "η for eta_policy: fixed")
       .param_double("theta", 6.0, 0.0, 100.0, "θ of Eq. 6")
       .param_double("error_threshold", 0.0, 0.0, 1.0, "errors at most this large are not counted in the memory", "m")
-      .param_double("sign_step", 0.1, 1e-6, 1.0, "sign_agreement: change of the sensitivity per error pair")
-      .param_double("forgetting", 0.9, 1e-6, 1.0, "fading_memory: discount λ of n and s per counted error")
       .param_string("urdf", "", "the agent's body schema: the arm's URDF (\"\": the bundled youBot arm)")
       .param_doubles("arm_base", std::vector<double>{0.0, 0.0, 0.10}, -100.0, 100.0, "believed arm base position", "m")
       .param_string("tip_link", "gripper_palm_link", "the link the tip is fixed to")

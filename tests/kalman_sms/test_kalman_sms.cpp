@@ -202,17 +202,19 @@ std::vector<double> trial_etas(const std::vector<std::string>& sets, int trials)
 }  // namespace
 
 TEST_CASE("η policies selected by name: fixed, standard and sign_agreement give the hand-computed η", "[kalman_sms][eta]") {
-  // Every trial's error is an overestimate (the believed hand is lighter): the signs agree.
+  // The reset that ends a trial starts the next one: one η more than trials run. Every
+  // trial's error is an overestimate (the believed hand is lighter): the signs agree.
   CHECK(trial_etas({"modules.sms.params.eta_policy=fixed", "modules.sms.params.eta=0.7"}, 3) ==
-        std::vector<double>{0.7, 0.7, 0.7});
-  CHECK(trial_etas({"modules.sms.params.eta_policy=standard"}, 2) == std::vector<double>{1.0, 1.0});
+        std::vector<double>{0.7, 0.7, 0.7, 0.7});
+  CHECK(trial_etas({"modules.sms.params.eta_policy=standard"}, 2) == std::vector<double>{1.0, 1.0, 1.0});
   const auto etas = trial_etas({"modules.sms.params.eta_policy=sign_agreement", "modules.sms.params.sign_step=0.25"}, 4);
-  REQUIRE(etas.size() == 4);  // the reset that ends a trial starts the next one
-  // w = 0, 0 (one error, no pair), 0.25, 0.5;  η = 1/(1 + e^(−6 w)) + 0.5
+  REQUIRE(etas.size() == 5);
+  // w = 0, 0 (one error, no pair), 0.25, 0.5, 0.75;  η = 1/(1 + e^(−6 w)) + 0.5
   CHECK(etas[0] == 1.0);
   CHECK(etas[1] == 1.0);
   CHECK(etas[2] == Approx(1.3175745).margin(1e-7));
   CHECK(etas[3] == Approx(1.4525741).margin(1e-7));
+  CHECK(etas[4] == Approx(1.4890131).margin(1e-7));
 }
 
 TEST_CASE("fading_memory takes its parameters from the module's keys: n = 1 + λ after two errors", "[kalman_sms][eta]") {
@@ -259,4 +261,29 @@ TEST_CASE("a policy's parameters come from eta_params, not from both it and the 
   auto unknown = lida::parse_agent_config(
       kAgent, "hand.yaml", {lida::parse_override("modules.sms.params.eta_params={gain: 2.0}")}, reg);
   CHECK_THROWS_WITH(lida::Agent(unknown, reg), Catch::Matchers::Contains("modules[2].params.eta_params.gain: unknown key 'gain'"));
+}
+
+TEST_CASE("an η policy from a plugin is selected by name and learns from the feedback", "[kalman_sms][eta][plugin]") {
+  // agents/demo/eta_plugin: the memory of errors over the last `window` errors. Every error
+  // here is an overestimate: n = 1, then 2 (window 2), s = 0, so η = 1/(1 + e^(−6)) + 0.5.
+  std::string text = kAgent;
+  text.insert(0, std::string("plugins: [") + LIDA_PLUGIN_DIR + "/libdemo_eta.so]\n");
+  text.replace(text.find("      feedback: feedback\n"), 0, "      eta_policy: demo.recent_errors\n      eta_params: {window: 2}\n");
+  lida::Registry reg;
+  lida::register_builtins(reg);
+  reg.add_world(lida::ManifestBuilder("test.hand", lida::TypeKind::World, "test hand"),
+                [] { return std::make_unique<TestHand>(); });
+  lida::Agent agent(lida::parse_agent_config(text, "hand.yaml", {}, reg), reg);
+  Collect sink;
+  agent.add_sink(&sink);
+  for (int trial = 0; trial < 3; ++trial) {
+    agent.run_ticks(40);
+    agent.reset_trial(lida::TrialSettings{});
+  }
+  std::vector<double> etas;
+  for (const auto& e : sink.events)
+    if (e.kind == "trial_eta") etas.push_back(e.data["eta"].get<double>());
+  REQUIRE(etas.size() == 4);
+  CHECK(etas[0] == 1.0);
+  for (std::size_t k = 1; k < etas.size(); ++k) CHECK(etas[k] == Approx(1.4975274).margin(1e-7));
 }

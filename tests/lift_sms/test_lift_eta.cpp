@@ -69,7 +69,7 @@ double sign(double x) { return (x > 0.0) - (x < 0.0); }
 }  // namespace
 
 TEST_CASE("lift_sms with sign_agreement: w moves by sign_step per agreeing or disagreeing pair of errors", "[lift_sms][eta]") {
-  const Collect c = run_trials({"modules.sms.params.eta_policy=sign_agreement", "modules.sms.params.sign_step=0.25"}, 3);
+  const Collect c = run_trials({"modules.sms.params.eta_policy=sign_agreement", "modules.sms.params.eta_params={sign_step: 0.25}"}, 3);
   REQUIRE(c.trial_eta.size() == 4);  // three trials and the one the last reset starts
   REQUIRE(c.updates.size() == 3);
   CHECK(c.trial_eta[0].data["policy"] == "sign_agreement");
@@ -89,7 +89,7 @@ TEST_CASE("lift_sms with sign_agreement: w moves by sign_step per agreeing or di
 }
 
 TEST_CASE("lift_sms with fading_memory: n and s fade by the forgetting factor per counted error", "[lift_sms][eta]") {
-  const Collect c = run_trials({"modules.sms.params.eta_policy=fading_memory", "modules.sms.params.forgetting=0.5"}, 3);
+  const Collect c = run_trials({"modules.sms.params.eta_policy=fading_memory", "modules.sms.params.eta_params={forgetting: 0.5}"}, 3);
   REQUIRE(c.updates.size() == 3);
   double n = 0.0, s = 0.0, last = 0.0;
   for (std::size_t k = 0; k < c.updates.size(); ++k) {

@@ -9,8 +9,9 @@
 //   params: {eta_policy: my_policy, eta_params: {gain: 0.5}}
 //
 // A policy's parameters come from `eta_params`, except those named like one of the module's
-// own η keys (eta, theta, error_threshold, sign_step, forgetting), which take the module's
-// value (docs/writing_a_module.md, "An η policy of your own").
+// own η keys (eta, theta, error_threshold, sign_step, forgetting; Selection::module_keys), which
+// take the module's value where it has the key (docs/writing_a_module.md, "An η policy of
+// your own").
 
 #include <string>
 #include <utility>
