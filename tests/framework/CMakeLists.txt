@@ -10,6 +10,9 @@ add_library(lida_fixture_no_entry MODULE fixtures/no_entry.cpp)
 foreach(t lida_fixture_duplicate lida_fixture_bad_version lida_fixture_no_entry lida_fixture_throwing)
   set_target_properties(${t} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fixtures PREFIX "lib")
 endforeach()
+# A world type with a `lida world` command, alone in its folder so that LIDA_PLUGIN_PATH can name it.
+lida_add_plugin(lida_fixture_world_tool SOURCES fixtures/world_tool_plugin.cpp)
+set_target_properties(lida_fixture_world_tool PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fixtures/world_tool)
 
 add_executable(lida_framework_tests
   test_scheduler.cpp
@@ -30,6 +33,6 @@ target_compile_definitions(lida_framework_tests PRIVATE
   LIDA_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   LIDA_PLUGIN_DIR="${LIDA_PLUGIN_OUTPUT_DIR}")
 add_dependencies(lida_framework_tests lida demo_pilot lida_fixture_duplicate lida_fixture_bad_version lida_fixture_no_entry
-  lida_fixture_throwing)
+  lida_fixture_throwing lida_fixture_world_tool)
 lida_target_defaults(lida_framework_tests)
 catch_discover_tests(lida_framework_tests TEST_PREFIX "framework: ")

@@ -173,3 +173,25 @@ TEST_CASE("lida list shows extension types under their interface, and --kind sel
   CHECK(bad.exit_code == 2);
   CHECK(bad.err == "lida: configuration error:\n  <input>: --kind lida.eta_polcy: no such kind of type (did you mean 'lida.eta_policy'?)\n");
 }
+
+TEST_CASE("lida world offers the commands of the registered world types, a plugin's too", "[cli][registry]") {
+  const std::string flat = lida::test::temp_dir() + "/flat.yaml";
+  lida::test::write_file(flat, "world:\n  type: fixture.flat\n  params: {width: 2.5}\n");
+  ::setenv("LIDA_PLUGIN_PATH", (std::string(LIDA_FIXTURE_DIR) + "/world_tool").c_str(), 1);
+  auto help = run_lida("world --help");
+  auto r = run_lida("world describe " + flat + " --greeting hi --loud --repeat 2");
+  auto bad = run_lida("world describe " + flat + " --repeat 4");
+  auto other = run_lida("world describe config/worlds/youbot.yaml");
+  ::unsetenv("LIDA_PLUGIN_PATH");
+  CHECK_THAT(help.out, Contains("describe                    Describes a flat world"));
+  CHECK_THAT(help.out, Contains("probe "));
+  CHECK(r.exit_code == 0);
+  CHECK(r.out == "HI from a fixture.flat world 2.5 m wide in " + flat + "\nHI from a fixture.flat world 2.5 m wide in " + flat + "\n");
+  CHECK(bad.exit_code == 2);
+  CHECK(bad.err == "lida: configuration error:\n  lida world describe: repeat: expected an integer in [1, 3], got 4\n");
+  CHECK(other.exit_code == 2);
+  CHECK(other.err == "lida: configuration error:\n  config/worlds/youbot.yaml:15:3: world.type: `lida world describe` runs the "
+                     "fixture.flat world, got world type 'youbot'\n");
+  // Without the plugin there is no such command.
+  CHECK(run_lida("world describe " + flat).exit_code == 2);
+}
