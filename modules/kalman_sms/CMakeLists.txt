@@ -9,4 +9,4 @@ target_link_libraries(lida_kalman_sms_model PUBLIC lida_estimation lida_hand1d_m
 lida_target_defaults(lida_kalman_sms_model)
 
 lida_add_module(kalman_sms SOURCES kalman_sms.cpp INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/include
-  LIBS lida_mod_sensory_motor lida_estimation lida_kalman_sms_model)
+  LIBS lida_mod_sensory_motor lida_mod_eta lida_estimation lida_kalman_sms_model)

@@ -18,6 +18,7 @@
 
 #include "lida/youbot/arm_model.hpp"
 #include "lida/youbot/probe.hpp"
+#include "lida/youbot/probe_tool.hpp"
 
 namespace lida::youbot {
 namespace {
@@ -574,4 +575,5 @@ std::string YoubotLidaWorld::summary() const {
 LIDA_PLUGIN(youbot_world, registry) {
   registry.add_world(lida::youbot::YoubotLidaWorld::manifest(),
                      [] { return std::make_unique<lida::youbot::YoubotLidaWorld>(); });
+  lida::youbot::add_probe_tool(registry);
 }
