@@ -5,6 +5,7 @@ add_library(lida_framework SHARED
   src/error.cpp
   src/events.cpp
   src/fields.cpp
+  src/files.cpp
   src/format.cpp
   src/logging.cpp
   src/messages.cpp

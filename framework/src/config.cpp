@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "lida/files.hpp"
 #include "lida/format.hpp"
 #include "lida/plugin.hpp"
 #include "lida/yaml_source.hpp"
@@ -284,7 +285,39 @@ std::string provides_text(const Manifest& m) {
   return s;
 }
 
+[[noreturn]] void refuse_file(const std::string& path, const std::string& why) {
+  throw ConfigError({Diagnostic{path, 0, 0, "", why}});
+}
+
 }  // namespace
+
+std::string read_config_file(const std::string& path) {
+  // The type is read before the file is opened: opening a FIFO with no writer blocks, and a
+  // device may never end.
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (st.type() == fs::file_type::not_found || st.type() == fs::file_type::none) refuse_file(path, "cannot read the file");
+  if (st.type() == fs::file_type::directory) refuse_file(path, "is a directory, not a file");
+  if (st.type() != fs::file_type::regular)
+    refuse_file(path, "not a regular file (" + describe_file_type(st.type()) + ")");
+  auto too_big = [&](std::uintmax_t size) {
+    refuse_file(path, format_fixed(static_cast<double>(size) / (1024.0 * 1024.0), 1) + " MiB, more than the " +
+                          std::to_string(kMaxConfigFileBytes >> 20) + " MiB a configuration file may have");
+  };
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (!ec && size > kMaxConfigFileBytes) too_big(size);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) refuse_file(path, "cannot read the file");
+  // The file may have grown since it was measured: stop one chunk past the limit.
+  std::string text;
+  if (!ec) text.reserve(static_cast<std::size_t>(size));
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxConfigFileBytes) too_big(text.size());
+  }
+  return text;
+}
 
 Override parse_override(const std::string& arg) {
   const std::size_t eq = arg.find('=');
@@ -374,13 +407,7 @@ YAML::Node load_yaml_text(const std::string& text, const std::string& file) {
   }
 }
 
-YAML::Node load_yaml_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError({Diagnostic{path, 0, 0, "", "cannot read the file"}});
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return load_yaml_text(ss.str(), path);
-}
+YAML::Node load_yaml_file(const std::string& path) { return load_yaml_text(read_config_file(path), path); }
 
 Params validate_params(const YAML::Node& node, const Manifest& manifest, const std::string& file,
                        const std::string& path, Diagnostics& diag) {

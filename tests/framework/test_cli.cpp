@@ -57,6 +57,19 @@ TEST_CASE("lida validate exits 0 for a valid file and 2 with every error listed"
   CHECK_THAT(missing.err, Contains("/nonexistent.yaml: cannot read the file"));
 }
 
+TEST_CASE("lida validate, experiment and sweep exit 2 for a directory or a device", "[cli][inputs]") {
+  const std::string dir = lida::test::temp_dir();
+  auto v = run_lida("validate " + dir);
+  CHECK(v.exit_code == 2);
+  CHECK_THAT(v.err, Contains(dir + ": is a directory, not a file"));
+  auto e = run_lida("experiment /dev/zero --out " + dir + "/never");
+  CHECK(e.exit_code == 2);
+  CHECK_THAT(e.err, Contains("/dev/zero: not a regular file (a character device)"));
+  auto s = run_lida("sweep " + dir + " --out " + dir + "/never");
+  CHECK(s.exit_code == 2);
+  CHECK_THAT(s.err, Contains(dir + ": is a directory, not a file"));
+}
+
 TEST_CASE("lida run prints the effective configuration with overrides applied", "[cli][overrides]") {
   auto r = run_lida("run config/agents/plugin_demo.yaml --print-config --seed 9 --set modules.pilot.params.gain=0.5");
   INFO(r.err);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -96,7 +97,15 @@ AgentConfig load_agent_config(const std::string& path, const std::vector<Overrid
 AgentConfig parse_agent_config(const std::string& text, const std::string& file,
                                const std::vector<Override>& overrides, Registry& registry);
 
-// Loads a YAML file, turning a parse error into a ConfigError with its position.
+// The largest configuration file read_config_file accepts.
+inline constexpr std::size_t kMaxConfigFileBytes = std::size_t{64} << 20;
+
+// Reads a configuration file whole: only a regular file (or a symlink to one) of at most
+// kMaxConfigFileBytes; anything else (a directory, a device, a FIFO, a larger file) is a ConfigError
+// that says what the path is. A FIFO is refused before it is opened, so it never blocks.
+std::string read_config_file(const std::string& path);
+
+// Loads a YAML file (read with read_config_file), turning a parse error into a ConfigError with its position.
 YAML::Node load_yaml_file(const std::string& path);
 YAML::Node load_yaml_text(const std::string& text, const std::string& file);
 
