@@ -19,6 +19,7 @@ add_library(lida_framework SHARED
   src/task.cpp
   src/task_manager.cpp
   src/world.cpp
+  src/yaml_checks.cpp
   src/yaml_source.cpp
 )
 add_library(lida::framework ALIAS lida_framework)

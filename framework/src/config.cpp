@@ -401,6 +401,9 @@ std::vector<std::pair<std::string, std::string>> apply_overrides(YAML::Node& roo
 
 YAML::Node load_yaml_text(const std::string& text, const std::string& file) {
   try {
+    Diagnostics diag;
+    if (detail::check_utf8(text, file, diag)) detail::check_yaml_document(text, file, diag);
+    diag.throw_if_any();
     return YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw ConfigError({Diagnostic{file, e.mark.line + 1, e.mark.column + 1, "", "invalid YAML: " + e.msg}});

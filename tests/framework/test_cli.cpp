@@ -70,6 +70,14 @@ TEST_CASE("lida validate, experiment and sweep exit 2 for a directory or a devic
   CHECK_THAT(s.err, Contains(dir + ": is a directory, not a file"));
 }
 
+TEST_CASE("lida validate exits 2 for a duplicate key, naming both positions", "[cli][inputs]") {
+  const std::string dup = lida::test::temp_dir() + "/dup.yaml";
+  lida::test::write_file(dup, "seed: 7\nname: d\nseed: 8\n");
+  auto r = run_lida("validate " + dup);
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Contains(dup + ":3:1: seed: duplicate key (first at " + dup + ":1:1)"));
+}
+
 TEST_CASE("lida run prints the effective configuration with overrides applied", "[cli][overrides]") {
   auto r = run_lida("run config/agents/plugin_demo.yaml --print-config --seed 9 --set modules.pilot.params.gain=0.5");
   INFO(r.err);

@@ -58,3 +58,50 @@ TEST_CASE("a symlink to a regular configuration file is read through", "[config]
   CHECK(load_errors(link).empty());
   CHECK(lida::load_yaml_file(link)["name"].Scalar() == "linked");
 }
+
+namespace {
+
+std::string text_errors(const std::string& text) {
+  try {
+    lida::load_yaml_text(text, "agent.yaml");
+  } catch (const ConfigError& e) {
+    std::string s;
+    for (const auto& d : e.diagnostics()) s += d.format() + "\n";
+    return s;
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("a duplicate key is an error at the second, naming the first", "[config][inputs]") {
+  CHECK(text_errors("seed: 7\nname: a\nseed: 8\n") == "agent.yaml:3:1: seed: duplicate key (first at agent.yaml:1:1)\n");
+  CHECK(text_errors("modules:\n  - name: m\n    params:\n      gain: 1\n      gain: 2\n") ==
+        "agent.yaml:5:7: modules[0].params.gain: duplicate key (first at agent.yaml:4:7)\n");
+  CHECK(text_errors("world: {type: a, type: b}\n") == "agent.yaml:1:18: world.type: duplicate key (first at agent.yaml:1:9)\n");
+  CHECK(text_errors("\"seed\": 1\nseed: 2\n") == "agent.yaml:2:1: seed: duplicate key (first at agent.yaml:1:1)\n");
+  CHECK(text_errors("a: {x: 1}\nb: {x: 1}\nc: [{x: 1}, {x: 2}]\n").empty());
+}
+
+TEST_CASE("a second YAML document is an error", "[config][inputs]") {
+  CHECK(text_errors("name: a\n---\nname: b\n") ==
+        "agent.yaml:2:1: a second YAML document: a configuration file holds one (remove the '---' line or split the "
+        "file)\n");
+  CHECK(text_errors("---\nname: a\n...\n").empty());
+}
+
+TEST_CASE("a custom YAML tag is an error, YAML's own tags are not", "[config][inputs]") {
+  CHECK(text_errors("seed: !foo 7\n") ==
+        "agent.yaml:1:7: seed: unsupported YAML tag '!foo' (a configuration file uses plain values)\n");
+  CHECK(text_errors("world: !thing\n  type: a\n") ==
+        "agent.yaml:1:8: world: unsupported YAML tag '!thing' (a configuration file uses plain values)\n");
+  CHECK(text_errors("name: !!str 7\ntags: !!seq [a]\n").empty());
+}
+
+TEST_CASE("invalid UTF-8 is an error at its line, column and byte offset", "[config][inputs]") {
+  CHECK(text_errors("name: a\ndescription: caf\xc3\xa9 \xff\n") ==
+        "agent.yaml:2:19: invalid UTF-8 (byte 0xFF at offset 27)\n");
+  CHECK(text_errors("name: \xc0\xaf\n") == "agent.yaml:1:7: invalid UTF-8 (byte 0xC0 at offset 6)\n");  // overlong '/'
+  CHECK(text_errors("name: \xed\xa0\x80\n") == "agent.yaml:1:7: invalid UTF-8 (byte 0xED at offset 6)\n");  // surrogate
+  CHECK(text_errors("\xef\xbb\xbfname: caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80\n").empty());
+}

@@ -105,7 +105,8 @@ inline constexpr std::size_t kMaxConfigFileBytes = std::size_t{64} << 20;
 // that says what the path is. A FIFO is refused before it is opened, so it never blocks.
 std::string read_config_file(const std::string& path);
 
-// Loads a YAML file (read with read_config_file), turning a parse error into a ConfigError with its position.
+// Loads a YAML file (read with read_config_file) strictly: a parse error, invalid UTF-8, a
+// duplicate key (also nested), a second document or a custom tag is a ConfigError with its position.
 YAML::Node load_yaml_file(const std::string& path);
 YAML::Node load_yaml_text(const std::string& text, const std::string& file);
 

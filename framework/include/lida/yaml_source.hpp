@@ -38,4 +38,10 @@ bool read_seed(const YamlSource& r, const YAML::Node& n, const std::string& path
 void unknown_keys(const YamlSource& r, const YAML::Node& map, const std::string& base,
                   const std::vector<std::string>& known);
 
+/// Reports the first byte of `text` that is not UTF-8 (line, column, byte offset); false if there is one.
+bool check_utf8(const std::string& text, const std::string& file, Diagnostics& diag);
+/// Reports what YAML::Load passes silently: a key repeated in a map (at the second, naming the
+/// first), a second document, and a tag other than YAML's own (`!foo`). Throws YAML::ParserException.
+void check_yaml_document(const std::string& text, const std::string& file, Diagnostics& diag);
+
 }  // namespace lida::detail
