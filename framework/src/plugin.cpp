@@ -1,5 +1,7 @@
 #include "lida/plugin.hpp"
 
+#include "lida/files.hpp"
+
 #include <dlfcn.h>
 #include <unistd.h>
 
@@ -56,14 +58,23 @@ std::vector<std::string> plugin_search_dirs() {
 std::string resolve_plugin(const std::string& ref, const std::string& base_dir) {
   std::vector<std::string> tried;
   auto exists = [&](const fs::path& p) {
-    tried.push_back(p.string());
     std::error_code ec;
-    return fs::is_regular_file(p, ec);
+    const fs::file_type type = fs::status(p, ec).type();
+    if (type == fs::file_type::regular) return true;
+    // Something that is there but cannot be a library is named as what it is.
+    const bool absent = type == fs::file_type::not_found || type == fs::file_type::none;
+    tried.push_back(p.string() + (absent ? "" : " (" + describe_file_type(type) + ", not a plugin library)"));
+    return false;
   };
   const bool looks_like_path = ref.find('/') != std::string::npos || fs::path(ref).extension() == ".so";
   if (looks_like_path) {
     fs::path p = fs::path(ref).is_absolute() ? fs::path(ref) : fs::path(base_dir) / ref;
     if (exists(p)) return fs::weakly_canonical(p).string();
+    std::error_code ec;
+    const fs::file_type type = fs::status(p, ec).type();
+    if (type != fs::file_type::not_found && type != fs::file_type::none)
+      throw PluginError("plugin '" + ref + "': " + p.lexically_normal().string() + ": is " + describe_file_type(type) +
+                        ", not a plugin library");
   } else {
     std::vector<std::string> dirs{base_dir};
     for (const auto& d : plugin_search_dirs()) dirs.push_back(d);
@@ -79,7 +90,11 @@ std::string resolve_plugin(const std::string& ref, const std::string& base_dir) 
 std::shared_ptr<PluginLibrary> load_plugin(Registry& registry, const std::string& path) {
   if (registry.has_library(path)) return nullptr;
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw PluginError("plugin '" + path + "': file not found");
+  const fs::file_type type = fs::status(path, ec).type();
+  if (type == fs::file_type::not_found || type == fs::file_type::none)
+    throw PluginError("plugin '" + path + "': file not found");
+  if (type != fs::file_type::regular)
+    throw PluginError("plugin '" + path + "': is " + describe_file_type(type) + ", not a plugin library");
   if (!is_elf(path)) throw PluginError("plugin '" + path + "': not a shared library (no ELF header)");
   void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (handle == nullptr) {

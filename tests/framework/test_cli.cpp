@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <cstdlib>
+#include <filesystem>
 
 #include "support.hpp"
 
@@ -76,6 +77,14 @@ TEST_CASE("lida validate exits 2 for a duplicate key, naming both positions", "[
   auto r = run_lida("validate " + dup);
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.err, Contains(dup + ":3:1: seed: duplicate key (first at " + dup + ":1:1)"));
+}
+
+TEST_CASE("lida validate exits 2 for a plugin path that is a directory, saying so", "[cli][inputs][plugins]") {
+  const std::string dir = lida::test::temp_dir() + "/plugdir";
+  std::filesystem::create_directories(dir);
+  auto r = run_lida("validate config/agents/plugin_demo.yaml --set plugins[0]=" + dir);
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Contains("plugin '" + dir + "': " + dir + ": is a directory, not a plugin library"));
 }
 
 TEST_CASE("lida run prints the effective configuration with overrides applied", "[cli][overrides]") {

@@ -8,6 +8,8 @@
 #include <filesystem>
 
 #include <lida/config.hpp>
+#include <lida/plugin.hpp>
+#include <lida/registry.hpp>
 
 #include "support.hpp"
 
@@ -104,4 +106,18 @@ TEST_CASE("invalid UTF-8 is an error at its line, column and byte offset", "[con
   CHECK(text_errors("name: \xc0\xaf\n") == "agent.yaml:1:7: invalid UTF-8 (byte 0xC0 at offset 6)\n");  // overlong '/'
   CHECK(text_errors("name: \xed\xa0\x80\n") == "agent.yaml:1:7: invalid UTF-8 (byte 0xED at offset 6)\n");  // surrogate
   CHECK(text_errors("\xef\xbb\xbfname: caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80\n").empty());
+}
+
+TEST_CASE("a plugin path that is a directory or a device is reported as what it is", "[plugins][inputs]") {
+  const std::string dir = temp_dir() + "/plugin-dir.so";
+  std::filesystem::create_directories(dir);
+  CHECK_THROWS_WITH(lida::resolve_plugin(dir, "/tmp"),
+                    "plugin '" + dir + "': " + dir + ": is a directory, not a plugin library");
+  CHECK_THROWS_WITH(lida::resolve_plugin("/dev/zero", "/tmp"),
+                    "plugin '/dev/zero': /dev/zero: is a character device, not a plugin library");
+  CHECK_THROWS_WITH(lida::resolve_plugin("plugin-dir", temp_dir()),
+                    Catch::Matchers::Contains("\n    " + dir + " (a directory, not a plugin library)"));
+  lida::Registry reg;
+  CHECK_THROWS_WITH(lida::load_plugin(reg, dir), "plugin '" + dir + "': is a directory, not a plugin library");
+  CHECK_THROWS_WITH(lida::load_plugin(reg, "/dev/zero"), "plugin '/dev/zero': is a character device, not a plugin library");
 }
