@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <cstdlib>
+#include <filesystem>
 
 #include "support.hpp"
 
@@ -55,6 +56,35 @@ TEST_CASE("lida validate exits 0 for a valid file and 2 with every error listed"
   auto missing = run_lida("validate /nonexistent.yaml");
   CHECK(missing.exit_code == 2);
   CHECK_THAT(missing.err, Contains("/nonexistent.yaml: cannot read the file"));
+}
+
+TEST_CASE("lida validate, experiment and sweep exit 2 for a directory or a device", "[cli][inputs]") {
+  const std::string dir = lida::test::temp_dir();
+  auto v = run_lida("validate " + dir);
+  CHECK(v.exit_code == 2);
+  CHECK_THAT(v.err, Contains(dir + ": is a directory, not a file"));
+  auto e = run_lida("experiment /dev/zero --out " + dir + "/never");
+  CHECK(e.exit_code == 2);
+  CHECK_THAT(e.err, Contains("/dev/zero: not a regular file (a character device)"));
+  auto s = run_lida("sweep " + dir + " --out " + dir + "/never");
+  CHECK(s.exit_code == 2);
+  CHECK_THAT(s.err, Contains(dir + ": is a directory, not a file"));
+}
+
+TEST_CASE("lida validate exits 2 for a duplicate key, naming both positions", "[cli][inputs]") {
+  const std::string dup = lida::test::temp_dir() + "/dup.yaml";
+  lida::test::write_file(dup, "seed: 7\nname: d\nseed: 8\n");
+  auto r = run_lida("validate " + dup);
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Contains(dup + ":3:1: seed: duplicate key (first at " + dup + ":1:1)"));
+}
+
+TEST_CASE("lida validate exits 2 for a plugin path that is a directory, saying so", "[cli][inputs][plugins]") {
+  const std::string dir = lida::test::temp_dir() + "/plugdir";
+  std::filesystem::create_directories(dir);
+  auto r = run_lida("validate config/agents/plugin_demo.yaml --set plugins[0]=" + dir);
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Contains("plugin '" + dir + "': " + dir + ": is a directory, not a plugin library"));
 }
 
 TEST_CASE("lida run prints the effective configuration with overrides applied", "[cli][overrides]") {
