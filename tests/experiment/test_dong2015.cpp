@@ -191,6 +191,10 @@ TEST_CASE("dong2015: configure names the parameter and the problem", "[experimen
   CHECK_THAT(errors_of("{switch_rates: [-0.1]}"), Contains("switching rate -0.1 (item 0) is not in [0, 1]"));
   CHECK_THAT(errors_of("{switch_rates: []}"), Contains("protocol.params.switch_rates: needs at least one switching rate"));
   CHECK_THAT(errors_of("{switch_rates: [0.5, 0.5]}"), Contains("switching rate 0.5 is listed twice"));
+  std::string rates = "0.5";
+  for (int i = 1; i < 1000; ++i) rates += ", 0.5";
+  CHECK(errors_of("{switch_rates: [" + rates + "]}") ==
+        "e.yaml:1:16: protocol.params.switch_rates: switching rate 0.5 is listed twice\n");
   CHECK_THAT(errors_of("{experiments: [exp1, exp3]}"),
              Contains("protocol.params.experiments: unknown experiment \"exp3\" (expected exp1, exp2 or exp2_control)"));
   CHECK_THAT(errors_of("{experiments: []}"),

@@ -101,6 +101,19 @@ TEST_CASE("write_outputs: bias_variance.csv for η = 1, all η in bias_variance_
   CHECK(brief["passed"] == false);
 }
 
+TEST_CASE("configure: an η listed many times gives one line, not one per pair", "[experiment][wolpert]") {
+  std::string etas = "1.0";
+  for (int i = 1; i < 1000; ++i) etas += ", 1.0";
+  Diagnostics diag;
+  const Params p = validate_params(YAML::Load("{etas: [" + etas + ", 0.6, 0.6]}"), Wolpert1995Protocol::manifest(),
+                                   "e.yaml", "protocol.params", diag);
+  REQUIRE(diag.empty());
+  Wolpert1995Protocol proto;
+  proto.configure(p, diag);
+  CHECK(diag.format() == "e.yaml:1:8: protocol.params.etas: η = 1 is listed twice\n"
+                         "e.yaml:1:8: protocol.params.etas: η = 0.6 is listed twice\n");
+}
+
 TEST_CASE("analyse: the three shape checks pass and fail as specified", "[experiment][wolpert]") {
   // A hump peaking at 1 s that declines to a third; a variance that rises and levels off.
   const std::vector<double> bias{1, 5, 9, 11, 12, 10, 8, 7, 6, 5, 4.5, 4};

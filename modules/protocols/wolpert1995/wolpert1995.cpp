@@ -237,9 +237,10 @@ void Wolpert1995Protocol::configure(const Params& p, Diagnostics& diag) {
   if (bin_width_s_ > max_duration_s_)
     diag.add(p.error("bin_width_s", "must not exceed max_duration_s (" + num(max_duration_s_) + " s)"));
   if (etas_.empty()) diag.add(p.error("etas", "needs at least one η"));
-  for (std::size_t i = 0; i < etas_.size(); ++i)
-    for (std::size_t j = 0; j < i; ++j)
-      if (etas_[i] == etas_[j]) diag.add(p.error("etas", "η = " + num(etas_[i]) + " is listed twice"));
+  // One line per repeated value, at its second occurrence: n copies would otherwise give n(n-1)/2 lines.
+  std::map<double, std::size_t> eta_count;
+  for (double eta : etas_)
+    if (!std::isnan(eta) && ++eta_count[eta] == 2) diag.add(p.error("etas", "η = " + num(eta) + " is listed twice"));
   if (!etas_.empty() && std::find(etas_.begin(), etas_.end(), reference_eta_) == etas_.end())
     diag.add(p.error("reference_eta", "η = " + num(reference_eta_) + " is not one of the etas"));
   if (eta_key_.empty() || eta_key_.find('=') != std::string::npos)

@@ -207,12 +207,14 @@ void Dong2015Protocol::configure(const Params& p, Diagnostics& diag) {
     diag.add(p.error("probe_duration", "must be at least min_duration (" + std::to_string(probe_duration_) + " < " +
                                            std::to_string(min_duration_) + ")"));
   if (switch_rates_.empty()) diag.add(p.error("switch_rates", "needs at least one switching rate"));
+  // One line per repeated rate, at its second occurrence, however often it repeats.
+  std::map<double, std::size_t> rate_count;
   for (std::size_t i = 0; i < switch_rates_.size(); ++i) {
     const double r = switch_rates_[i];
     if (!(r >= 0.0 && r <= 1.0))
       diag.add(p.error("switch_rates", "switching rate " + num(r) + " (item " + std::to_string(i) + ") is not in [0, 1]"));
-    for (std::size_t j = 0; j < i; ++j)
-      if (switch_rates_[j] == r) diag.add(p.error("switch_rates", "switching rate " + num(r) + " is listed twice"));
+    if (!std::isnan(r) && ++rate_count[r] == 2)
+      diag.add(p.error("switch_rates", "switching rate " + num(r) + " is listed twice"));
   }
   const auto& window = p.get_doubles("peak_window");
   if (window.size() != 2 || window[0] > window[1]) {
