@@ -4,11 +4,13 @@
 #include "experiment_commands.hpp"
 #include "sweep_commands.hpp"
 #include "bench_paper.hpp"
+#include "option_checks.hpp"
 
 #include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -208,15 +210,15 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
   RunOptions ro;
   auto* run = app.add_subcommand("run", "Run an agent file");
   run->add_option("agent", ro.agent, "agent file (YAML)")->required();
-  run->add_option("--ticks", ro.ticks, "number of ticks (default: the file's ticks.count)")->check(CLI::NonNegativeNumber);
-  run->add_option("--seed", ro.seed, "seed (overrides the file's seed)")->check(CLI::NonNegativeNumber);
+  run->add_option("--ticks", ro.ticks, "number of ticks (default: the file's ticks.count)")->check(integer_in(0));
+  run->add_option("--seed", ro.seed, "seed (overrides the file's seed)")->check(integer_in(0));
   run->add_option("--set", ro.sets, "override a parameter: key.path=value (repeatable)");
   run->add_option("--log", ro.logs, "log level, or lida.<module>=LEVEL (repeatable)");
   run->add_option("--trace", ro.trace, "write events as JSON lines to this file");
   run->add_flag("--step", ro.step, "step through cognitive cycles interactively (stdin)");
   run->add_flag("--print-config", ro.print_config, "print the effective configuration and exit");
   run->add_option("--real-time", ro.real_time, "pace ticks to wall time: factor × ticks.duration_s per tick (0 = off)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_number_from(0.0));
 
   std::string vfile;
   std::vector<std::string> vsets;
@@ -236,19 +238,19 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
   bench->require_subcommand(1);
   std::int64_t btasks = 100, bticks = 100000;
   auto* btick = bench->add_subcommand("tick", "Scheduler throughput: N trivial tasks with periods 1,5,5,10,15,50");
-  btick->add_option("--tasks", btasks, "number of tasks")->check(CLI::PositiveNumber);
-  btick->add_option("--ticks", bticks, "number of ticks")->check(CLI::PositiveNumber);
+  btick->add_option("--tasks", btasks, "number of tasks")->check(integer_in(1, 1000000));
+  btick->add_option("--ticks", bticks, "number of ticks")->check(integer_in(1));
 
   PaperBenchRequest bpaper;
   auto* bpaper_cmd = bench->add_subcommand(
       "paper", "Agent overhead: the same trials through the full agent and as bare physics replaying its motor commands");
   bpaper_cmd->add_option("--experiment", bpaper.experiment, "experiment file (default: config/experiments/paper.yaml)");
   bpaper_cmd->add_option("--trials", bpaper.trials, "trials per pass, split over the conditions (default 300)")
-      ->check(CLI::PositiveNumber);
+      ->check(integer_in(1));
   bpaper_cmd->add_option("--repeats", bpaper.repeats, "timed passes; medians are printed (default 3)")
-      ->check(CLI::PositiveNumber);
+      ->check(integer_in(1, std::numeric_limits<int>::max()));
   bpaper_cmd->add_option("--set", bpaper.sets, "override a parameter, as for `lida experiment` (repeatable)");
-  bpaper_cmd->add_option("--seed", bpaper.seed, "seed (overrides the experiment's)");
+  bpaper_cmd->add_option("--seed", bpaper.seed, "seed (overrides the experiment's)")->check(integer_in(0));
 
   CommandSet commands;
   commands.add(run, [&](std::istream& i, std::ostream& o, std::ostream& e) { return cmd_run(ro, i, o, e); });

@@ -8,6 +8,7 @@
 #include <lida/experiment/runner.hpp>
 #include <lida/registry.hpp>
 
+#include "option_checks.hpp"
 #include "run_options.hpp"
 
 namespace lida::cli {
@@ -44,12 +45,12 @@ void add_experiment_commands(CLI::App& app, CommandSet& set) {
                                  "exit 0 done, 130 interrupted (completed trials kept), 2 bad configuration, 1 failure, "
                                  "3 a check failed (with --strict)");
   sub->add_option("experiment", o->file, "experiment file (YAML)")->required();
-  sub->add_option("--out", o->out, "output directory (created if needed)")->required();
-  sub->add_option("--seed", o->seed, "seed (overrides the experiment file's seed)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--out", o->out, "output directory (created if needed)")->required()->check(non_empty_path());
+  sub->add_option("--seed", o->seed, "seed (overrides the experiment file's seed)")->check(integer_in(0));
   sub->add_option("--set", o->sets,
                   "override: protocol.params.x=v, agent.<key path>=v for the agent file, seed=N (repeatable)");
   sub->add_option("--threads", o->threads, "run units on this many threads (the outputs do not depend on it)")
-      ->check(CLI::Range(1u, 1024u));
+      ->check(integer_in(1, 1024));
   sub->add_flag("--mpi", o->mpi,
                 "distribute the units over the ranks of an MPI job (mpirun, srun); rank 0 writes the outputs, "
                 "which do not depend on the number of ranks (docs/cluster.md)");

@@ -8,6 +8,7 @@
 #include <lida/experiment/sweep.hpp>
 #include <lida/registry.hpp>
 
+#include "option_checks.hpp"
 #include "run_options.hpp"
 
 namespace lida::cli {
@@ -34,13 +35,14 @@ void add_sweep_commands(CLI::App& app, CommandSet& set) {
                                  "exit 0 done, 130 interrupted (completed points kept), 2 bad configuration, 1 failure");
   sub->add_option("sweep", o->file, "sweep file (YAML)")->required();
   sub->add_option("--out", o->out, "output directory (created if needed): DIR/point-NNN/, sweep.csv, sweep.yaml, sweep.png")
-      ->required();
+      ->required()
+      ->check(non_empty_path());
   sub->add_option("--seed", o->seed, "every point's seed (overrides the sweep's and the experiment's)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(integer_in(0));
   sub->add_option("--set", o->sets,
                   "override for every point: protocol.params.x=v, agent.<key path>=v, seed=N (repeatable)");
   sub->add_option("--threads", o->threads, "run each point's units on this many threads (the outputs do not depend on it)")
-      ->check(CLI::Range(1u, 1024u));
+      ->check(integer_in(1, 1024));
   sub->add_flag("--mpi", o->mpi, "run each point's units over the ranks of an MPI job (a build with -DLIDA_WITH_MPI=ON)");
   sub->add_flag("--no-plots", o->no_plots, "draw no plots (neither the points' nor sweep.png)");
   sub->add_option("--progress", o->progress, "progress on stderr: auto (a bar on a terminal), bar, lines, none")

@@ -13,6 +13,7 @@
 #include "support.hpp"
 
 using Catch::Matchers::Contains;
+using Catch::Matchers::StartsWith;
 using namespace lida;
 using namespace lida::test;
 
@@ -46,6 +47,13 @@ TEST_CASE("lida experiment: exit codes for bad files and bad usage", "[experimen
   CHECK_THAT(r.err, Contains("--out is required"));
   r = run_cli("'" + dir + "/bad.yaml' --out x --threads 0");
   CHECK(r.code == 2);
+  CHECK_THAT(r.err, StartsWith("--threads: expected an integer from 1 to 1024, got 0\n"));
+  r = run_cli("'" + dir + "/bad.yaml' --out ''");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, StartsWith("--out: expected a path, got an empty string\n"));
+  r = run_cli("'" + dir + "/bad.yaml' --out x --seed 99999999999999999999");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, StartsWith("--seed: expected an integer from 0 to 9223372036854775807, got 99999999999999999999\n"));
   r = run_cli("'" + dir + "/none.yaml' --out '" + dir + "/out'");
   CHECK(r.code == 2);
   CHECK_THAT(r.err, Contains("none.yaml: cannot read the file"));

@@ -21,6 +21,7 @@
 #include "support.hpp"
 
 using Catch::Matchers::Contains;
+using Catch::Matchers::StartsWith;
 using namespace lida;
 using namespace lida::test;
 
@@ -624,6 +625,13 @@ TEST_CASE("lida sweep on the command line: exit codes, plots and their warnings"
   CHECK_THAT(r.err, Contains("--out is required"));
   r = run_sweep_cli("'" + dir + "/s.yaml' --out x --threads 0");
   CHECK(r.code == 2);
+  CHECK_THAT(r.err, StartsWith("--threads: expected an integer from 1 to 1024, got 0\n"));
+  r = run_sweep_cli("'" + dir + "/s.yaml' --out ''");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, StartsWith("--out: expected a path, got an empty string\n"));
+  r = run_sweep_cli("'" + dir + "/s.yaml' --out x --seed 99999999999999999999");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, StartsWith("--seed: expected an integer from 0 to 9223372036854775807, got 99999999999999999999\n"));
   if (!lida::mpi_built()) {  // with MPI, --mpi is a run of one rank (tests/mpi)
     r = run_sweep_cli("'" + dir + "/s.yaml' --out '" + dir + "/mpi' --mpi");
     CHECK(r.code == 2);

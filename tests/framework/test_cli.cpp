@@ -23,6 +23,30 @@ TEST_CASE("lida --version and --help exit 0, bad usage exits 2", "[cli]") {
   CHECK(run_lida("run config/agents/plugin_demo.yaml --ticks -3").exit_code == 2);
 }
 
+TEST_CASE("numeric options are refused with their bounds, never clamped", "[cli]") {
+  const auto refused = [](const std::string& args, const std::string& message) {
+    INFO(args);
+    auto r = run_lida(args);
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.err, StartsWith(message + "\n"));
+  };
+  const std::string agent = "run config/agents/plugin_demo.yaml ";
+  refused(agent + "--seed 99999999999999999999",
+          "--seed: expected an integer from 0 to 9223372036854775807, got 99999999999999999999");
+  refused(agent + "--ticks -3", "--ticks: expected an integer from 0 to 9223372036854775807, got -3");
+  refused(agent + "--ticks 2.5", "--ticks: expected an integer from 0 to 9223372036854775807, got 2.5");
+  refused(agent + "--real-time nan", "--real-time: expected a finite number of at least 0, got nan");
+  refused(agent + "--real-time inf", "--real-time: expected a finite number of at least 0, got inf");
+  refused(agent + "--real-time -1", "--real-time: expected a finite number of at least 0, got -1");
+  refused("bench tick --tasks 0", "--tasks: expected an integer from 1 to 1000000, got 0");
+  refused("bench tick --ticks 0", "--ticks: expected an integer from 1 to 9223372036854775807, got 0");
+  refused("bench paper --trials 0", "--trials: expected an integer from 1 to 9223372036854775807, got 0");
+  refused("bench paper --repeats 0", "--repeats: expected an integer from 1 to 2147483647, got 0");
+  refused("bench paper --seed 99999999999999999999",
+          "--seed: expected an integer from 0 to 9223372036854775807, got 99999999999999999999");
+  CHECK(run_lida(agent + "--ticks 2 --seed 9223372036854775807 --real-time 0").exit_code == 0);
+}
+
 TEST_CASE("under a launcher only rank 0 reports a usage error", "[cli][mpi]") {
   // What mpirun and srun put into every rank's environment.
   for (const char* name : {"OMPI_COMM_WORLD_RANK", "SLURM_PROCID"}) {
