@@ -82,7 +82,8 @@ TEST_CASE("plots: a missing Python is a warning, the data are kept, exit 0, and 
   CHECK(r.code == 0);
   CHECK_THAT(r.err, Contains("lida: warning: no Python interpreter at /nonexistent/python3, so no plots were drawn"));
   CHECK(files_in(dir + "/nopy") == std::vector<std::string>{"bias_variance.csv", "bias_variance_by_eta.csv",
-                                                             "effective_config.yaml", "summary.json", "trials.csv"});
+                                                             "effective_config.yaml", "report.md", "summary.json",
+                                                             "trials.csv"});
   if (!python_has_matplotlib()) {
     WARN("/usr/bin/python3 cannot import matplotlib: the PNG is not checked");
     return;

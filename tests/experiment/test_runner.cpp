@@ -24,7 +24,7 @@ ExperimentRequest request(const std::string& file, const std::string& out, unsig
 }
 
 const std::vector<std::string> kResultFiles{"bias_variance.csv", "bias_variance_by_eta.csv", "effective_config.yaml",
-                                            "summary.json", "trials.csv"};
+                                            "report.md", "summary.json", "trials.csv"};
 
 // Records, for each of five trials, the long-term value the trial counter holds after
 // begin_trial; the fourth trial asks for the long-term memory to be cleared.

@@ -28,7 +28,7 @@ using namespace lida::test;
 namespace {
 
 const std::vector<std::string> kPointFiles{"bias_variance.csv", "bias_variance_by_eta.csv", "effective_config.yaml",
-                                           "summary.json", "trials.csv"};
+                                           "report.md", "summary.json", "trials.csv"};
 
 constexpr const char* kMass = "agent.modules.sms.params.believed_mass";
 

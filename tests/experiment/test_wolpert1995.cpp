@@ -6,6 +6,7 @@
 #include "support.hpp"
 
 using Catch::Matchers::Contains;
+using Catch::Matchers::StartsWith;
 using namespace lida;
 using namespace lida::test;
 using namespace lida::wolpert1995;
@@ -99,6 +100,32 @@ TEST_CASE("write_outputs: bias_variance.csv for η = 1, all η in bias_variance_
   CHECK(summary["peak_bias_decreases_with_eta"]["passed"] == false);
   CHECK(brief["checks"]["overestimation"] == "pass");
   CHECK(brief["passed"] == false);
+
+  const std::string report = out.files.at("report.md");
+  CHECK_THAT(report, StartsWith("# Wolpert, Ghahramani & Jordan (1995): position estimates after movements in the dark\n\n"
+                                "6 movements (eta=1: 5, eta=0.5: 1), 1 unit per η.\n\n"
+                                "**Result: not passed** (the three checks of η = 1; `peak_bias_decreases_with_eta`: fail)."
+                                "\n\n**Reduced counts** (5 movements per η; the full protocol: 2400): the bins hold fewer "
+                                "movements, so the bias and variance curves and their checks are noisier.\n\n"));
+  CHECK_THAT(report, Contains("\n| `overestimation` | 1 | mean bias > 0 in all 2 bins | 1.95 mm | pass |\n"));
+  CHECK_THAT(report, Contains("\n| `peak_bias_decreases_with_eta` | all | peak bias by η: 0.5 → -0.98 mm; 1 → 3.91 mm | "
+                              "-4.88 mm smallest drop | fail |\n"));
+  CHECK_THAT(report, Contains("\n| 0.5 | 1 | -0.98 mm | 0.25 s | -0.98 mm | - | not passed |\n"));
+}
+
+TEST_CASE("peak_bias_decreases_with_eta: strictly falling peaks in η order, two conditions needed",
+          "[experiment][wolpert]") {
+  const Check falls = peak_bias_decreases_with_eta({{1.4, 2 * kU}, {0.6, 5 * kU}, {1.0, 4 * kU}});
+  CHECK(falls.passed);
+  CHECK(falls.detail == "peak bias by η: 0.6 → 4.88 mm; 1 → 3.91 mm; 1.4 → 1.95 mm");
+  CHECK(falls.margin == "0.98 mm smallest drop");
+  const Check equal = peak_bias_decreases_with_eta({{0.6, 4 * kU}, {1.0, 4 * kU}});
+  CHECK_FALSE(equal.passed);
+  CHECK(equal.margin == "0.00 mm smallest drop");
+  const Check one = peak_bias_decreases_with_eta({{1.0, 4 * kU}});
+  CHECK_FALSE(one.passed);
+  CHECK(one.detail == "needs two conditions with data");
+  CHECK(one.margin == "-");
 }
 
 TEST_CASE("configure: an η listed many times gives one line, not one per pair", "[experiment][wolpert]") {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <sstream>
 
 #include <lida/agent.hpp>
 #include <lida/format.hpp>
@@ -122,6 +123,9 @@ Shape analyse(const std::vector<Bin>& bins, const CheckSettings& s) {
   std::size_t negative = 0;
   for (std::size_t i : filled)
     if (!(bins[i].mean_bias_m > 0.0)) ++negative;
+  double lowest = bins[filled.front()].mean_bias_m;
+  for (std::size_t i : filled) lowest = std::min(lowest, bins[i].mean_bias_m);
+  out.overestimation.margin = mm(lowest);
   out.overestimation.passed = negative == 0;
   out.overestimation.detail = negative == 0 ? "mean bias > 0 in all " + std::to_string(filled.size()) + " bins"
                                             : std::to_string(negative) + " of " + std::to_string(filled.size()) +
@@ -138,6 +142,10 @@ Shape analyse(const std::vector<Bin>& bins, const CheckSettings& s) {
   const bool interior = peak != filled.front() && peak != filled.back();
   const bool in_window = out.peak_duration_s >= s.peak_min_s && out.peak_duration_s <= s.peak_max_s;
   const bool declines = out.peak_bias_m > 0.0 && out.final_bias_m < s.decline_ratio * out.peak_bias_m;
+  const double window_slack = std::min(out.peak_duration_s - s.peak_min_s, s.peak_max_s - out.peak_duration_s);
+  out.interior_peak.margin = format_fixed(window_slack, 3) + " s inside the window, " +
+                             mm(s.decline_ratio * out.peak_bias_m - out.final_bias_m) + " below the decline bound" +
+                             (interior ? "" : " (peak at an end)");
   out.interior_peak.passed = interior && in_window && declines;
   out.interior_peak.detail = "peak " + mm(out.peak_bias_m) + " at " + num(out.peak_duration_s) + " s (window [" +
                              num(s.peak_min_s) + ", " + num(s.peak_max_s) + "] s" + (interior ? "" : ", at an end") +
@@ -167,6 +175,8 @@ Shape analyse(const std::vector<Bin>& bins, const CheckSettings& s) {
   for (std::size_t i : plateau) worst = std::max(worst, std::abs(bins[i].var_m2 - mean) / (mean > 0 ? mean : 1.0));
   const bool rises = out.first_var_m2 < s.rise_ratio * mean;
   const bool level = mean > 0.0 && worst <= s.plateau_tolerance;
+  out.variance_levels_off.margin = mm2(s.rise_ratio * mean - out.first_var_m2) + " below the rise bound, " +
+                                   format_fixed((s.plateau_tolerance - worst) * 100, 1) + " % points inside the tolerance";
   out.variance_levels_off.passed = rises && level;
   out.variance_levels_off.detail = "first bin " + mm2(out.first_var_m2) + " (must be below " + num(s.rise_ratio) +
                                    " × plateau), plateau " + mm2(mean) + " from " + num(s.plateau_start_s) +
@@ -175,12 +185,79 @@ Shape analyse(const std::vector<Bin>& bins, const CheckSettings& s) {
   return out;
 }
 
+Check peak_bias_decreases_with_eta(std::vector<std::pair<double, double>> eta_peaks) {
+  Check out;
+  if (eta_peaks.size() < 2) {
+    out.detail = "needs two conditions with data";
+    return out;
+  }
+  std::sort(eta_peaks.begin(), eta_peaks.end());
+  out.passed = true;
+  double smallest_drop = eta_peaks[0].second - eta_peaks[1].second;
+  for (std::size_t i = 1; i < eta_peaks.size(); ++i) {
+    const double drop = eta_peaks[i - 1].second - eta_peaks[i].second;
+    out.passed = out.passed && drop > 0.0;
+    smallest_drop = std::min(smallest_drop, drop);
+  }
+  out.detail = "peak bias by η:";
+  for (const auto& [e, b] : eta_peaks) out.detail += " " + num(e) + " → " + mm(b) + ";";
+  out.detail.pop_back();
+  out.margin = mm(smallest_drop) + " smallest drop";
+  return out;
+}
+
+std::string report_markdown(const Report& r) {
+  const auto result = [](const Check& c) { return std::string(c.passed ? "pass" : "fail"); };
+  const ConditionReport* ref = nullptr;
+  for (const auto& c : r.conditions)
+    if (c.eta == r.reference_eta) ref = &c;
+  const bool passed = ref != nullptr && ref->shape.passed();
+  std::ostringstream md;
+  md << "# Wolpert, Ghahramani & Jordan (1995): position estimates after movements in the dark\n\n";
+  md << r.trials << " movements (";
+  for (std::size_t i = 0; i < r.conditions.size(); ++i)
+    md << (i ? ", " : "") << r.conditions[i].label << ": " << r.conditions[i].trials;
+  md << "), " << r.units << (r.units == 1 ? " unit" : " units") << " per η.";
+  if (r.interrupted) md << " **The run was interrupted**: the figures use the completed movements only.";
+  md << "\n\n**Result: " << (passed ? "passed" : "not passed") << "** (the three checks of η = " << num(r.reference_eta)
+     << "; `peak_bias_decreases_with_eta`: " << result(r.ordering) << ").\n\n";
+  if (r.movements < kFullMovements)
+    md << "**Reduced counts** (" << r.movements << " movements per η; the full protocol: " << kFullMovements
+       << "): the bins hold fewer movements, so the bias and variance curves and their checks are noisier.\n\n";
+  md << "The plot is next to this report: `bias_variance.png`; the data are in `trials.csv`, `bias_variance.csv` (η = "
+     << num(r.reference_eta) << ") and `bias_variance_by_eta.csv`.\n\n";
+  md << "## Checks\n\nThe margin is how far a check is from failing, in its units (negative: it fails by that much).\n\n";
+  md << "| check | η | ours | margin | result |\n|---|---|---|---|---|\n";
+  if (ref != nullptr) {
+    const std::pair<const char*, const Check*> checks[] = {{"overestimation", &ref->shape.overestimation},
+                                                           {"interior_peak_then_decline", &ref->shape.interior_peak},
+                                                           {"variance_rises_then_levels_off", &ref->shape.variance_levels_off}};
+    for (const auto& [name, c] : checks)
+      md << "| `" << name << "` | " << num(r.reference_eta) << " | " << c->detail << " | " << c->margin << " | " << result(*c)
+         << " |\n";
+  }
+  md << "| `peak_bias_decreases_with_eta` | all | " << r.ordering.detail << " | " << r.ordering.margin << " | "
+     << result(r.ordering) << " |\n";
+  md << "\n## Conditions\n\n| η | movements | peak bias | at | last bin | variance plateau | checks |\n"
+        "|---|---|---|---|---|---|---|\n";
+  for (const auto& c : r.conditions) {
+    md << "| " << num(c.eta) << " | " << c.trials << " | ";
+    if (c.shape.peak)
+      md << mm(c.shape.peak_bias_m) << " | " << num(c.shape.peak_duration_s) << " s | " << mm(c.shape.final_bias_m);
+    else
+      md << "- | - | -";
+    md << " | " << (c.shape.plateau_var_m2 ? mm2(*c.shape.plateau_var_m2) : std::string("-")) << " | "
+       << (c.shape.passed() ? "passed" : "not passed") << " |\n";
+  }
+  return md.str();
+}
+
 Manifest Wolpert1995Protocol::manifest() {
   return ManifestBuilder("wolpert1995", TypeKind::Protocol,
                          "Wolpert et al. (1995): movements of random duration in the dark; the position estimate at "
                          "the stop against the true position, as bias and variance by duration, for several learning "
                          "rates η (docs/experiments.md).")
-      .param_int("movements", 2400, 1, 100000000, "movements per condition (η)")
+      .param_int("movements", static_cast<std::int64_t>(kFullMovements), 1, 100000000, "movements per condition (η)")
       .param_int("units", 8, 1, 1000000,
                  "independent units per condition (each with its own agent, like participants); must divide movements")
       .param_double("max_duration_s", 3.0, 1e-6, 3600.0,
@@ -340,6 +417,7 @@ Json Wolpert1995Protocol::write_outputs(const ExperimentData& data, OutputDir& o
   Json result = Json::object();
   bool passed = false;
   std::vector<std::pair<double, double>> eta_peaks;  // (η, peak bias) of the conditions with data
+  Report report;
   for (double eta : etas_) {
     const std::string label = label_for(eta);
     const auto& samples = by_label[label];
@@ -366,6 +444,7 @@ Json Wolpert1995Protocol::write_outputs(const ExperimentData& data, OutputDir& o
            {"passed", shape.passed()},
            {"bins", bins_json(bins)}};
     if (shape.peak) eta_peaks.emplace_back(eta, shape.peak_bias_m);
+    report.conditions.push_back(ConditionReport{label, eta, samples.size(), shape});
     if (eta == reference_eta_) {
       ref_checks = checks;
       passed = shape.passed();
@@ -375,17 +454,7 @@ Json Wolpert1995Protocol::write_outputs(const ExperimentData& data, OutputDir& o
     }
     conditions.push_back(std::move(c));
   }
-  std::sort(eta_peaks.begin(), eta_peaks.end());
-  Check ordering;
-  if (eta_peaks.size() < 2) {
-    ordering.detail = "needs two conditions with data";
-  } else {
-    ordering.passed = true;
-    for (std::size_t i = 1; i < eta_peaks.size(); ++i) ordering.passed = ordering.passed && eta_peaks[i].second < eta_peaks[i - 1].second;
-    ordering.detail = "peak bias by η:";
-    for (const auto& [e, b] : eta_peaks) ordering.detail += " " + num(e) + " → " + mm(b) + ";";
-    ordering.detail.pop_back();
-  }
+  const Check ordering = peak_bias_decreases_with_eta(eta_peaks);
 
   out.write_csv("bias_variance.csv", {"duration_s", "mean_bias_m", "var_m2", "n"}, ref_rows);
   out.write_csv("bias_variance_by_eta.csv", {"eta", "duration_s", "mean_bias_m", "var_m2", "n"}, all_rows);
@@ -402,6 +471,13 @@ Json Wolpert1995Protocol::write_outputs(const ExperimentData& data, OutputDir& o
                {"passed", passed},
                {"conditions", conditions}};
   out.write_json("summary.json", summary);
+  report.trials = rows.size();
+  report.units = units_;
+  report.movements = movements_;
+  report.interrupted = data.interrupted;
+  report.reference_eta = reference_eta_;
+  report.ordering = ordering;
+  out.write_text("report.md", report_markdown(report));
 
   Json brief{{"trials", rows.size()}, {"interrupted", data.interrupted}};
   brief["peak_bias_duration_s"] = summary["peak_bias_duration_s"];

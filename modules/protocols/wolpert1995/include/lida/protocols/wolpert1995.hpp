@@ -45,6 +45,7 @@ struct CheckSettings {
 struct Check {
   bool passed = false;
   std::string detail;
+  std::string margin = "-";  // how far from failing, in its units (negative: fails by that much); report.md only
 };
 
 // The shape of one condition's bias and variance curves.
@@ -62,6 +63,34 @@ struct Shape {
 };
 
 Shape analyse(const std::vector<Bin>& bins, const CheckSettings& settings);
+
+// peak_bias_decreases_with_eta: given (η, peak bias [m]) of the conditions with data, in any
+// order, the peak bias falls strictly as η rises. Needs two conditions.
+Check peak_bias_decreases_with_eta(std::vector<std::pair<double, double>> eta_peaks);
+
+// The movements per η of the full protocol (the default); fewer are reduced counts.
+inline constexpr std::size_t kFullMovements = 2400;
+
+// What report.md is written from: the figures summary.json holds.
+struct ConditionReport {
+  std::string label;
+  double eta = 0.0;
+  std::size_t trials = 0;
+  Shape shape;
+};
+struct Report {
+  std::size_t trials = 0;
+  std::size_t units = 0;           // per condition
+  std::size_t movements = 0;       // per condition, as configured
+  bool interrupted = false;
+  double reference_eta = 1.0;
+  std::vector<ConditionReport> conditions;  // in the order of the etas
+  Check ordering;                  // peak_bias_decreases_with_eta
+};
+
+// report.md: what was run, the checks of the reference η and the ordering with their values
+// and margins, each condition's figures, and a sentence when the counts are reduced.
+std::string report_markdown(const Report& r);
 
 class Wolpert1995Protocol final : public Protocol {
  public:
