@@ -11,6 +11,7 @@ add_library(lida_experiment SHARED
   src/progress.cpp
   src/runner.cpp
   src/summary_path.cpp
+  src/unit_store.cpp
   src/sweep.cpp
   src/sweep_file.cpp
 )

@@ -207,12 +207,12 @@ Json unit_result(std::size_t g, UnitSlot& s) {
     tables[name] = std::move(a);
   }
   s.tables.clear();
-  Json j{{"unit", g}, {"trials", s.trials_done}, {"tables", std::move(tables)}, {"fault", s.fault}};
+  Json j{{"unit", g}, {"trials", s.trials_done}, {"tables", std::move(tables)}, {"fault", s.fault}, {"stopped", s.stopped}};
   if (s.error) j["error"] = error_json(s.error);
   return j;
 }
 
-// Stores a unit another rank ran into its slot; returns its trials done. CBOR keeps every
+// Stores a unit another rank ran into its slot; returns its index. CBOR keeps every
 // double bit for bit and the key order of every row, so the merged tables are those of a run in
 // one process (a non-negative integer comes back as unsigned, which is written the same).
 std::size_t take_unit_result(Json j, std::vector<UnitSlot>& slots, int rank, std::atomic<bool>& failed) {
@@ -228,11 +228,12 @@ std::size_t take_unit_result(Json j, std::vector<UnitSlot>& slots, int rank, std
   }
   s.fault = j.at("fault").get<std::string>();
   s.trials_done = j.at("trials").get<std::size_t>();
+  s.stopped = j.value("stopped", true);
   if (j.contains("error")) {
     s.error = error_from_json(j.at("error"), -1);
     failed = true;
   }
-  return s.trials_done;
+  return g;
 }
 
 }  // namespace
@@ -265,9 +266,12 @@ void serve_units(UnitPool& pool) {
         case kTagRequest:
           requests.emplace_back(m->source, 0u);
           break;
-        case kTagResult:
-          pool.progress.add(take_unit_result(from_cbor(m->data), pool.slots, m->source, pool.failed));
+        case kTagResult: {
+          const std::size_t g = take_unit_result(from_cbor(m->data), pool.slots, m->source, pool.failed);
+          pool.progress.add(pool.slots[g].trials_done);
+          pool.keep(g);
           break;
+        }
         case kTagInterrupt:
           pool.stop_elsewhere = true;
           break;
@@ -288,6 +292,7 @@ void serve_units(UnitPool& pool) {
     for (; !requests.empty(); requests.pop_front()) {
       const auto [rank, worker] = requests.front();
       std::int64_t g = -1;
+      while (next < pool.slots.size() && pool.slots[next].saved) ++next;  // kept from an earlier run
       if (!pool.stop() && next < pool.slots.size()) g = static_cast<std::int64_t>(next++);
       if (rank == 0)
         local.answer(worker, g);

@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <atomic>
 #include <exception>
+#include <filesystem>
+#include <fstream>
 #include <iterator>
 #include <memory>
 #include <optional>
 #include <ostream>
+#include <sstream>
 #include <thread>
 
 #include <spdlog/sinks/stdout_sinks.h>
@@ -16,11 +19,13 @@
 #include "lida/experiment/experiment_file.hpp"
 #include "lida/experiment/output_dir.hpp"
 #include "lida/experiment/plot_scripts.hpp"
+#include "lida/experiment/unit_store.hpp"
 #include "lida/format.hpp"
 #include "mpi_runner.hpp"
 #include "units.hpp"
 
 namespace lida {
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -76,6 +81,14 @@ Prepared prepare(const ExperimentRequest& req, Registry& registry) {
   return p;
 }
 
+std::string read_text(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw RuntimeError("cannot read " + file);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 void print_summary_value(std::ostream& out, const std::string& indent, const std::string& key, const Json& v) {
   if (v.is_object()) {
     out << indent << key << ":\n";
@@ -94,12 +107,40 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
 
   Prepared p;
   std::optional<FileOutputDir> dir;
+  std::optional<UnitStore> store;  // rank 0
+  bool already_complete = false;
+  std::size_t resumed = 0, resumed_trials = 0;
   auto setup = [&] {
     p = prepare(req, registry);
-    if (rank == 0) {
-      dir.emplace(req.out_dir);
+    if (rank != 0) return;
+    if (req.resume) check_same_config(req.out_dir, "effective_config.yaml", p.effective_config);
+    dir.emplace(req.out_dir);
+    store.emplace(req.out_dir);
+    if (!req.resume) {
+      store->remove();  // another run's units, if an earlier run into DIR was not completed
       dir->write_text("effective_config.yaml", p.effective_config);
+    } else if (!store->exists() && fs::is_regular_file(dir->path("summary.json"))) {
+      already_complete = true;
+      for (auto& s : p.slots) s.saved = true;
+    } else if (store->exists()) {
+      for (auto& s : p.slots)
+        if (std::optional<UnitRecord> r = store->load(s.condition, s.unit)) {
+          s.tables = std::move(r->tables);
+          s.trials_done = r->trials;
+          s.fault = std::move(r->fault);
+          s.saved = true;
+          ++resumed;
+          resumed_trials += s.trials_done;
+        }
+      // The interrupted run's result files: this run writes its own.
+      for (const auto& name : store->outputs())
+        if (name != "effective_config.yaml" && name.find('/') == std::string::npos && name != "." && name != "..") {
+          std::error_code ec;
+          fs::remove(dir->path(name), ec);
+          if (ec) throw RuntimeError("cannot remove " + dir->path(name) + ": " + ec.message());
+        }
     }
+    if (!already_complete) store->create();
   };
   if (distributed)
     agree_on_setup(setup, p, err);
@@ -113,18 +154,39 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
   result.name = spec.name;
   result.trials_total = p.trials_total;
 
+  result.units_resumed = resumed;
+  result.already_complete = already_complete;
+
   const unsigned threads = std::max(1u, std::min<unsigned>(req.threads, static_cast<unsigned>(std::max<std::size_t>(1, slots.size()))));
-  Progress progress(rank == 0 ? req.progress : ProgressMode::kNone, err, result.trials_total);
+  Progress progress(rank == 0 && !already_complete ? req.progress : ProgressMode::kNone, err, result.trials_total);
   const std::string per_process = std::to_string(threads) + " thread" + (threads == 1 ? "" : "s");
   const std::string workers = distributed ? std::to_string(process_count()) + " ranks × " + per_process : per_process;
   progress.begin("experiment " + spec.name + ": " + std::to_string(result.trials_total) + " trials in " +
                  std::to_string(slots.size()) + " units (" + std::to_string(conditions.size()) + " condition" +
-                 (conditions.size() == 1 ? "" : "s") + ") on " + workers + ", output in " + req.out_dir);
+                 (conditions.size() == 1 ? "" : "s") + ") on " + workers + ", output in " + req.out_dir +
+                 (req.resume ? " (resumed: " + std::to_string(resumed) + " of " + std::to_string(slots.size()) +
+                                   " units done before)"
+                             : ""));
+  progress.done_before(resumed_trials);
 
   spdlog::sink_ptr sink = req.log_sink ? req.log_sink : std::make_shared<spdlog::sinks::stderr_sink_mt>();
   std::atomic<bool> failed{false};
   std::atomic<bool> stop_elsewhere{false};
   auto stop = [&] { return failed.load() || stop_elsewhere.load() || (req.stop != nullptr && req.stop->load()); };
+
+  // Rank 0: a unit's result is in; one that ran to its end is kept for --resume.
+  std::atomic<std::size_t> kept{0};
+  auto keep = [&](std::size_t g) {
+    UnitSlot& slot = slots[g];
+    if (!store || slot.saved || !unit_finished(slot)) return;
+    try {
+      store->save(UnitRecord{slot.condition, slot.unit, slot.trials_done, slot.fault, slot.tables});
+      ++kept;
+    } catch (...) {
+      slot.error = std::current_exception();
+      failed = true;
+    }
+  };
 
   auto run_slot = [&](std::size_t g) {
     UnitSlot& slot = slots[g];
@@ -155,6 +217,7 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
       slot.error = std::current_exception();
       failed = true;
     }
+    if (rank == 0) keep(g);
   };
 
   if (!distributed) {
@@ -163,7 +226,7 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
       while (!stop()) {
         const std::size_t g = next.fetch_add(1);
         if (g >= slots.size()) break;
-        run_slot(g);
+        if (!slots[g].saved) run_slot(g);
       }
     };
     if (threads == 1) {
@@ -174,7 +237,7 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
       for (auto& t : pool) t.join();
     }
   } else {
-    UnitPool pool{slots, threads, run_slot, stop, failed, stop_elsewhere, progress};
+    UnitPool pool{slots, threads, run_slot, stop, failed, stop_elsewhere, progress, keep};
     // A failure here (not in a unit: those are results) leaves the ranks unable to agree on an
     // end; ending the whole job is the way not to leave any of them waiting.
     Json verdict;
@@ -202,11 +265,26 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
 
   // Rank 0 (or the only process): merge, write, plot and print.
   auto finish = [&] {
+    if (already_complete) {
+      // Nothing ran: the files in DIR are those of the completed run.
+      result.trials_done = result.trials_total;
+      result.summary = Json::parse(read_text(dir->path("summary.json")), nullptr, false);
+      if (result.summary.is_discarded()) throw RuntimeError("cannot read " + dir->path("summary.json") + " as JSON");
+      result.files = list_output_files(req.out_dir);
+      out << "experiment " << spec.name << ": already complete in " << req.out_dir
+          << " (--resume: no unit was run and no file was written)\n";
+      return;
+    }
     result.trials_done = progress.done();
     result.interrupted = ((req.stop != nullptr && req.stop->load()) || stop_elsewhere.load()) && !failed.load() &&
                          result.trials_done < result.trials_total;
+    result.units_saved = resumed + kept.load();
+    const std::string resume_hint = std::to_string(result.units_saved) + " of " + std::to_string(slots.size()) +
+                                    " units are saved in " + store->path() + "; the same command with --resume runs the other " +
+                                    std::to_string(slots.size() - result.units_saved);
     if (failed) {
       progress.finish(true);
+      if (result.units_saved > 0) err << "lida: note: " << resume_hint << "\n";
       for (const auto& s : slots)
         if (s.error) std::rethrow_exception(distributed ? with_rank(s.error, s.rank) : s.error);
     }
@@ -232,17 +310,32 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
           << " stopped on a runtime failure (on_fault: continue); see " << dir->path("faults.json") << "\n";
     }
 
+    const std::vector<std::string> before_plots = list_output_files(req.out_dir);
     const std::string script = p.protocol->plot_script();
     if (spec.plots && req.plots && !script.empty())
       result.plot_warning = run_plot_script(
           PlotScript{script, {}, "no plots were drawn", "the data files in " + req.out_dir + " are complete"}, req.out_dir,
           plot_python(req.python), req.plot_dirs);
     result.files = list_output_files(req.out_dir);
+    // Complete: every unit ran to its end, so nothing is left to resume.
+    if (std::all_of(slots.begin(), slots.end(), [](const UnitSlot& s) { return detail::unit_finished(s); })) {
+      store->remove();
+      result.units_saved = 0;
+    } else {
+      // What this run wrote (the plot script's files are those that appeared while it ran).
+      std::vector<std::string> outputs = dir->written();
+      for (const auto& f : result.files)
+        if (!std::binary_search(before_plots.begin(), before_plots.end(), f) &&
+            std::find(outputs.begin(), outputs.end(), f) == outputs.end())
+          outputs.push_back(f);
+      store->save_outputs(outputs);
+    }
     result.seconds = progress.elapsed();
 
     out << "experiment " << spec.name << ": " << result.trials_done << "/" << result.trials_total << " trials, "
         << conditions.size() << " condition" << (conditions.size() == 1 ? "" : "s") << ", " << slots.size() << " units"
         << (result.interrupted ? " (interrupted: the completed trials are kept)" : "") << "\n";
+    if (result.interrupted) out << "resume: " << resume_hint << "\n";
     for (const auto& f : result.files) out << "  " << dir->path(f) << "\n";
     if (!result.plot_warning.empty()) err << "lida: warning: " << result.plot_warning << "\n";
     if (result.summary.is_object())

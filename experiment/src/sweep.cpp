@@ -22,6 +22,7 @@
 #include "lida/experiment/experiment_file.hpp"
 #include "lida/experiment/output_dir.hpp"
 #include "lida/experiment/plot_scripts.hpp"
+#include "lida/experiment/unit_store.hpp"
 #include "lida/format.hpp"
 #include "lida/protocol.hpp"
 #include "lida/yaml_source.hpp"
@@ -308,8 +309,10 @@ SweepOutcome run_sweep(const SweepRequest& req, Registry& registry, std::ostream
   // Rank 0 writes the sweep's files and prints; every rank runs every point (their units are
   // shared among the ranks by run_experiment).
   auto writer = [] { return process_rank() == 0; };
+  // --resume: the sweep in DIR must be this one; its sweep.yaml stays as it is.
+  if (req.resume) check_same_config(req.out_dir, "sweep.yaml", sweep_yaml(plan, req));
   FileOutputDir dir(req.out_dir);
-  bool yaml_written = false;
+  bool yaml_written = req.resume;
   auto write_yaml = [&] {
     if (yaml_written) return;
     yaml_written = true;
@@ -382,13 +385,18 @@ SweepOutcome run_sweep(const SweepRequest& req, Registry& registry, std::ostream
     return any;
   };
 
+  std::string resume_at;  // the point an interrupted sweep continues with
   for (std::size_t i = 0; i < spec.points.size(); ++i) {
     if (stop_requested()) {
       result.interrupted = true;
+      resume_at = spec.points[i].dir;
       break;
     }
     const SweepPoint& pt = spec.points[i];
-    const ExperimentRequest& er = plan.requests[i];
+    ExperimentRequest er = plan.requests[i];
+    // A point that had started resumes (or is found complete); one that had not starts afresh.
+    std::error_code ec;
+    er.resume = req.resume && fs::is_regular_file(fs::path(er.out_dir) / "effective_config.yaml", ec);
     const std::string what = pt.dir + (pt.values.empty() ? "" : " (" + pt.label() + ")");
     if (show && writer()) {
       err << "sweep " << spec.name << ": point " << i + 1 << "/" << spec.points.size() << ": " << what << "\n";
@@ -413,6 +421,7 @@ SweepOutcome run_sweep(const SweepRequest& req, Registry& registry, std::ostream
     write_yaml();
     if (o.interrupted) {
       result.interrupted = true;
+      resume_at = pt.dir;
       if (writer())
         out << what << ": interrupted after " << o.trials_done << "/" << o.trials_total << " trials (not in sweep.csv; "
             << "its completed trials are in " << dir.path(pt.dir) << ")\n";
@@ -454,7 +463,9 @@ SweepOutcome run_sweep(const SweepRequest& req, Registry& registry, std::ostream
     ++result.points_done;
     write_csv();
     write_checks();
-    if (writer())
+    if (writer() && o.already_complete)
+      out << what << ": complete before (--resume), " << dir.path(pt.dir) << "\n";
+    else if (writer())
       out << what << ": " << o.trials_done << "/" << o.trials_total << " trials in " << format_fixed(o.seconds, 1)
           << " s, " << dir.path(pt.dir) << "\n";
   }
@@ -472,6 +483,9 @@ SweepOutcome run_sweep(const SweepRequest& req, Registry& registry, std::ostream
     if (drawn) result.files.emplace_back("sweep.png");
     out << "sweep " << spec.name << ": " << result.points_done << "/" << result.points_total << " points"
         << (result.interrupted ? " (interrupted: the completed points are kept)" : "") << "\n";
+    if (result.interrupted && !resume_at.empty())
+      out << "resume: the same command with --resume keeps the completed points and continues with " << resume_at
+          << "\n";
     for (const auto& f : result.files) out << "  " << dir.path(f) << "\n";
     for (const auto& t : tallies) out << "checks: " << check_line(t) << "\n";
     if (!result.plot_warning.empty()) err << "lida: warning: " << result.plot_warning << "\n";

@@ -34,7 +34,13 @@ struct UnitSlot {
   std::size_t trials_begun = 0;
   std::size_t trials_done = 0;
   int rank = 0;  // the MPI rank that ran it
+  bool stopped = false;  // the run's stop reached the unit: it may not have run to its end
+  bool saved = false;    // read from DIR/.units (--resume): not run again
 };
+
+// Whether the unit ran to its end, so that its result is final and may be kept for --resume: not
+// stopped and not failed (a failure under on_fault: continue is its final result).
+inline bool unit_finished(const UnitSlot& s) { return !s.error && (!s.fault.empty() || !s.stopped); }
 
 class UnitRunnerImpl final : public UnitRunner {
  public:
@@ -49,13 +55,20 @@ class UnitRunnerImpl final : public UnitRunner {
   std::size_t condition() const override { return condition_; }
   const std::string& condition_label() const override { return label_; }
   void begin_trial(const TrialSettings& settings, bool clear_ltm) override {
-    if (stop_()) throw UnitStopped{};
+    if (stop_()) {
+      slot_.stopped = true;
+      throw UnitStopped{};
+    }
     if (clear_ltm) clear_long_term_memory(agent_);
     ++slot_.trials_begun;
     agent_.reset_trial(settings);
   }
   void record(const std::string& table, Json row) override { slot_.tables[table].push_back(std::move(row)); }
-  bool interrupted() const override { return stop_(); }
+  bool interrupted() const override {
+    if (!stop_()) return false;
+    slot_.stopped = true;
+    return true;
+  }
   void trial_done() override {
     ++slot_.trials_done;
     progress_.add();
@@ -93,6 +106,8 @@ struct UnitPool {
   // Rank 0: another rank was interrupted. Other ranks: rank 0 said stop.
   std::atomic<bool>& stop_elsewhere;
   Progress& progress;
+  // Rank 0: called with a unit's index once its result is in (another rank's too).
+  std::function<void(std::size_t)> keep;
 };
 
 }  // namespace lida::detail

@@ -16,6 +16,7 @@ add_executable(lida_experiment_tests
   test_dong2015.cpp
   test_cli.cpp
   test_sweep.cpp
+  test_unit_store.cpp
   test_wolpert_agent.cpp
   test_paper_agent.cpp
   test_bench_paper.cpp)
@@ -27,3 +28,20 @@ target_compile_definitions(lida_experiment_tests PRIVATE
 add_dependencies(lida_experiment_tests lida lida_experiment_fixture)
 lida_target_defaults(lida_experiment_tests)
 catch_discover_tests(lida_experiment_tests TEST_PREFIX "experiment: ")
+
+# --resume: runs interrupted with SIGINT and resumed, compared byte for byte with uninterrupted
+# ones (a shell script drives the processes; .ci/run resumes an MPI run).
+set(lida_resume_tests
+  "resume: an experiment interrupted after some units and resumed writes the files of an uninterrupted run|experiment"
+  "resume: refused with the first differing line of effective_config.yaml, or with nothing to resume|refused"
+  "resume: a failed run keeps its finished units and says so, a resume runs the others|failed"
+  "resume: the interrupted run's result files are replaced, a partial plot is not left behind|outputs"
+  "resume: a sweep interrupted in a point and resumed writes the files of an uninterrupted sweep|sweep")
+foreach(t ${lida_resume_tests})
+  string(REPLACE "|" ";" parts "${t}")
+  list(GET parts 0 name)
+  list(GET parts 1 case)
+  add_test(NAME "${name}" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_tests.sh ${case})
+  set_tests_properties("${name}" PROPERTIES TIMEOUT 120 PROCESSORS 2 ENVIRONMENT
+    "LIDA=$<TARGET_FILE:lida>;FIXTURE=$<TARGET_FILE:lida_experiment_fixture>;WORK=${CMAKE_CURRENT_BINARY_DIR}/resume-work")
+endforeach()

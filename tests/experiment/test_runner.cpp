@@ -182,14 +182,17 @@ TEST_CASE("a failure while running exits 1 and writes no result file", "[experim
   CHECK(r.code == 1);
   CHECK_THAT(r.err, Contains("lida: error: condition 'eta=1', unit "));
   CHECK_THAT(r.err, Contains(", trial 1: hand1d: the force command is not finite (nan N) at step 3"));
-  CHECK(files_in(dir + "/out") == std::vector<std::string>{"effective_config.yaml"});
+  // .units stays for --resume; no unit finished, so it is empty (and no note is printed).
+  CHECK(files_in(dir + "/out") == std::vector<std::string>{".units", "effective_config.yaml"});
+  CHECK(files_in(dir + "/out/.units").empty());
+  CHECK(r.err.find("lida: note:") == std::string::npos);
 
   // An agent that never reports an estimate.
   const std::string file2 = write_experiment(dir, "movements: 8, units: 2, estimate_event: guess");
   r = run_in_process(request(file2, dir + "/out2"));
   CHECK(r.code == 1);
   CHECK_THAT(r.err, Contains("the agent emitted no 'guess' event in"));
-  CHECK(files_in(dir + "/out2") == std::vector<std::string>{"effective_config.yaml"});
+  CHECK(files_in(dir + "/out2") == std::vector<std::string>{".units", "effective_config.yaml"});
 
   // A truth channel the world does not have: a configuration error.
   const std::string file3 = write_experiment(dir, "movements: 8, units: 2, truth: place");

@@ -57,6 +57,14 @@ class Progress {
     }
   }
 
+  // `n` trials done by an earlier run (--resume): counted, not shown, and left out of the ETA.
+  void done_before(std::size_t n) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    done_ += n;
+    before_ += n;
+    if (total_ > 0) decile_ = done_ * 10 / total_;
+  }
+
   void finish(bool interrupted) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (mode_ == ProgressMode::kNone) return;
@@ -77,8 +85,8 @@ class Progress {
 
  private:
   double eta(double elapsed) const {
-    if (done_ == 0) return -1;
-    return elapsed / static_cast<double>(done_) * static_cast<double>(total_ - std::min(done_, total_));
+    if (done_ <= before_) return -1;
+    return elapsed / static_cast<double>(done_ - before_) * static_cast<double>(total_ - std::min(done_, total_));
   }
   void draw() {
     constexpr int kWidth = 30;
@@ -96,6 +104,7 @@ class Progress {
   std::ostream& err_;
   std::size_t total_;
   std::size_t done_ = 0;
+  std::size_t before_ = 0;  // of done_, by an earlier run
   std::size_t decile_ = 0;
   double start_;
   double last_draw_ = 0;

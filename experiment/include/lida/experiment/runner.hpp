@@ -32,6 +32,7 @@ struct ExperimentRequest {
   // rank 0 writes files and prints. Without an MPI build this is a usage error.
   bool mpi = false;
   bool plots = true;                  // false: --no-plots (the file's `plots` still counts)
+  bool resume = false;                // --resume: continue the run in out_dir (see run_experiment)
   // --strict: experiment_main returns 3 when a check of the protocol failed (see experiment_main).
   bool strict = false;
   ProgressMode progress = ProgressMode::kLines;
@@ -56,6 +57,12 @@ struct ExperimentOutcome {
   double seconds = 0.0;
   // Plotting: "" when it ran; otherwise the reason it did not (python or matplotlib missing).
   std::string plot_warning;
+  // The finished units kept in DIR/.units for --resume (0 once the run completed: the folder
+  // is removed), and how many were read from there.
+  std::size_t units_saved = 0;
+  std::size_t units_resumed = 0;
+  // --resume of a run that had completed: nothing was run or written.
+  bool already_complete = false;
 };
 
 // Runs an experiment: validates everything first (ConfigError with all problems), writes
@@ -63,6 +70,14 @@ struct ExperimentOutcome {
 // not depend on the number of threads), calls the protocol's write_outputs and then its plot
 // script. A failure while running (RuntimeError, I/O) is rethrown after the workers stopped;
 // no result file is then written. Progress goes to `err`.
+//
+// Each unit that runs to its end is kept in DIR/.units as it finishes (UnitStore); the folder
+// is removed once the run completes, and stays when it is interrupted or fails. With
+// request.resume, DIR/effective_config.yaml must be the one this run writes, byte for byte
+// (ConfigError naming the first differing line; ConfigError "nothing to resume" without one):
+// the kept units are read back and only the others run, so that the files end as those of an
+// uninterrupted run. A resumed run that had completed (no DIR/.units, a summary.json) runs and
+// writes nothing (outcome.already_complete, its summary read from summary.json).
 //
 // With request.mpi (MPI is started if it is not yet) in a job of several ranks, every rank
 // makes this call with the same request: rank 0 hands out the units one at a time, runs units

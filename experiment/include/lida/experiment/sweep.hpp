@@ -34,6 +34,7 @@ struct SweepRequest {
   unsigned threads = 1;               // --threads, for each point's units
   bool mpi = false;                   // --mpi, passed to each point (ExperimentRequest::mpi)
   bool plots = true;                  // false: --no-plots (no per-point plots, no sweep.png)
+  bool resume = false;                // --resume: continue the sweep in out_dir (see run_sweep)
   ProgressMode progress = ProgressMode::kLines;
   const std::atomic<bool>* stop = nullptr;  // set to stop (SIGINT); nullptr: never
   spdlog::sink_ptr log_sink;                // the agents' logs (nullptr: stderr)
