@@ -6,6 +6,9 @@
 #include "bench_paper.hpp"
 #include "option_checks.hpp"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <csignal>
@@ -64,6 +67,16 @@ void apply_log_options(const std::vector<std::string>& logs, LogLevels& levels) 
   }
 }
 
+// Whether the trace goes to standard output: `--trace -`, or a path naming the file that
+// standard output is (/dev/stdout, /proc/self/fd/1), which is then written through `out` too,
+// so that the two never overwrite each other.
+bool trace_to_stdout(const std::string& path) {
+  if (path == "-") return true;
+  struct stat named {}, standard {};
+  return ::stat(path.c_str(), &named) == 0 && ::fstat(STDOUT_FILENO, &standard) == 0 &&
+         named.st_dev == standard.st_dev && named.st_ino == standard.st_ino;
+}
+
 Registry make_registry() {
   Registry reg;
   register_builtins(reg);
@@ -85,8 +98,9 @@ int cmd_run(const RunOptions& o, std::istream& in, std::ostream& out, std::ostre
   Agent agent(cfg, reg, sink);
   if (o.real_time >= 0) agent.set_real_time_factor(o.real_time);
   std::unique_ptr<TraceWriter> trace;
+  const bool trace_out = !o.trace.empty() && trace_to_stdout(o.trace);
   if (!o.trace.empty()) {
-    trace = std::make_unique<TraceWriter>(o.trace);
+    trace = trace_out ? std::make_unique<TraceWriter>(out) : std::make_unique<TraceWriter>(o.trace);
     agent.add_sink(trace.get());
   }
   const std::int64_t ticks = o.ticks >= 0 ? o.ticks : cfg.ticks.count;
@@ -106,7 +120,8 @@ int cmd_run(const RunOptions& o, std::istream& in, std::ostream& out, std::ostre
     agent.remove_sink(trace.get());
     trace->close();
   }
-  out << "ran " << agent.current_tick() << " ticks, " << agent.current_cycle() << " cognitive cycles"
+  // With the trace on standard output, the closing line goes to standard error.
+  (trace_out ? err : out) << "ran " << agent.current_tick() << " ticks, " << agent.current_cycle() << " cognitive cycles"
       << (quit ? " (quit)" : "") << (g_interrupted ? " (interrupted)" : "") << "\n";
   return g_interrupted ? 130 : 0;
 }
@@ -214,7 +229,7 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
   run->add_option("--seed", ro.seed, "seed (overrides the file's seed)")->check(integer_in(0));
   run->add_option("--set", ro.sets, "override a parameter: key.path=value (repeatable)");
   run->add_option("--log", ro.logs, "log level, or lida.<module>=LEVEL (repeatable)");
-  run->add_option("--trace", ro.trace, "write events as JSON lines to this file");
+  run->add_option("--trace", ro.trace, "write events as JSON lines to this file (- for standard output)");
   run->add_flag("--step", ro.step, "step through cognitive cycles interactively (stdin)");
   run->add_flag("--print-config", ro.print_config, "print the effective configuration and exit");
   run->add_option("--real-time", ro.real_time, "pace ticks to wall time: factor × ticks.duration_s per tick (0 = off)")

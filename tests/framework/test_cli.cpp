@@ -1,5 +1,8 @@
 #include <catch2/catch.hpp>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 
@@ -154,6 +157,52 @@ TEST_CASE("the same seed gives a byte-identical trace, another seed does not", "
   auto tasks = run_lida("run config/agents/plugin_demo.yaml --ticks 5 --set logging.trace_tasks=true --trace " + dir + "/t.jsonl");
   CHECK_THAT(lida::test::read_file(dir + "/t.jsonl"),
              Contains(R"({"tick":1,"cycle":0,"module":"agent","event":"task_run","data":{"task":"motor/demo.drive","id":3,"run":1}})"));
+}
+
+TEST_CASE("a trace is written through a symlink, into a FIFO and to stdout, and never replaces a device", "[cli][trace]") {
+  namespace fs = std::filesystem;
+  const std::string dir = lida::test::temp_dir() + "/trace-targets";
+  fs::create_directories(dir);
+  const std::string run = "run config/agents/plugin_demo.yaml --ticks 30 --trace ";
+  auto plain = run_lida(run + dir + "/plain.jsonl");
+  REQUIRE(plain.exit_code == 0);
+  const std::string expected = lida::test::read_file(dir + "/plain.jsonl");
+  REQUIRE(expected.size() > 100);
+
+  // A symlink stays a symlink; its target gets the trace.
+  lida::test::write_file(dir + "/target.jsonl", "old\n");
+  fs::create_symlink("target.jsonl", dir + "/link.jsonl");
+  REQUIRE(run_lida(run + dir + "/link.jsonl").exit_code == 0);
+  CHECK(fs::is_symlink(dir + "/link.jsonl"));
+  CHECK(lida::test::read_file(dir + "/target.jsonl") == expected);
+  CHECK_FALSE(fs::exists(dir + "/target.jsonl.part"));
+
+  // A FIFO with a reader gets the trace and stays a FIFO.
+  const std::string fifo = dir + "/trace.fifo";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  REQUIRE(std::system(("(cat '" + fifo + "' > '" + dir + "/read.jsonl'; touch '" + dir + "/read.done') &").c_str()) == 0);
+  REQUIRE(run_lida(run + fifo).exit_code == 0);
+  for (int i = 0; i < 100 && !fs::exists(dir + "/read.done"); ++i) ::usleep(50000);
+  CHECK(lida::test::read_file(dir + "/read.jsonl") == expected);
+  CHECK(fs::is_fifo(fifo));
+
+  // `-` streams to standard output; the closing line goes to standard error.
+  auto dash = run_lida(run + "-");
+  REQUIRE(dash.exit_code == 0);
+  CHECK(dash.out == expected);
+  CHECK_THAT(dash.err, Contains("ran 30 ticks"));
+  // So does /dev/stdout, here a regular file: written where it is, never over the closing line.
+  auto dev_stdout = run_lida(run + "/dev/stdout");
+  REQUIRE(dev_stdout.exit_code == 0);
+  CHECK(dev_stdout.out == expected);
+
+  if (fs::exists("/dev/null")) {
+    REQUIRE(run_lida(run + "/dev/null").exit_code == 0);
+    CHECK(fs::is_character_file("/dev/null"));
+  }
+  auto directory = run_lida(run + dir);
+  CHECK(directory.exit_code == 1);
+  CHECK_THAT(directory.err, Contains("lida: error: cannot open trace file '" + dir + "': it is a directory"));
 }
 
 TEST_CASE("stepping is driven through a pipe: cycle, tick, print, continue", "[cli][step]") {

@@ -1,7 +1,9 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <functional>
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -37,7 +39,12 @@ class EventSink {
 // Writes one JSON object per event: {"tick":…,"cycle":…,"module":…,"event":…,"data":{…}}.
 class TraceWriter : public EventSink {
  public:
-  explicit TraceWriter(const std::string& path);  // throws RuntimeError when it cannot open
+  // A file: a regular one (or a new one) is written under "<path>.part" and renamed onto the
+  // path by close(); a symlink is followed to its target; an existing file of another kind (a
+  // device, a FIFO, /dev/stdout) is written directly. Throws RuntimeError when it cannot open.
+  explicit TraceWriter(const std::string& path);
+  // A stream (`--trace -`: standard output), written as the events come.
+  explicit TraceWriter(std::ostream& out);
   ~TraceWriter() override;
   void on_event(const Event& e) override;
   void close();
@@ -45,6 +52,8 @@ class TraceWriter : public EventSink {
  private:
   std::FILE* file_ = nullptr;
   std::string path_;
+  std::string target_;  // the regular file renamed into place; empty when written directly
+  std::ostream* stream_ = nullptr;
   std::string buffer_;
 };
 
