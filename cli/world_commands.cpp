@@ -5,11 +5,13 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
 
 #include <lida/config.hpp>
+#include <lida/experiment/output_lock.hpp>
 #include <lida/experiment/plot_scripts.hpp>
 #include <lida/experiment/process.hpp>
 #include <lida/world_tool.hpp>
@@ -115,6 +117,9 @@ int run_world_command(const WorldCommand& c, Registry& registry, std::ostream& o
   request.where = cfg.world.mark;
   Extension<WorldTool> tool = registry.make_extension<WorldTool>(request, diag);
   diag.throw_if_any();
+  // A tool that writes into --out DIR holds DIR for the run, its figures included.
+  std::optional<OutputLock> lock;
+  if (options.values().count("out") != 0 && !options.get_string("out").empty()) lock.emplace(options.get_string("out"));
   std::vector<WorldToolPlot> plots;
   const int code = tool->run(WorldToolRun{c.file, cfg.world, options, out, err, plots});
   if (code == 0)

@@ -6,6 +6,7 @@ add_library(lida_experiment SHARED
   src/experiment_file.cpp
   src/mpi_runner.cpp
   src/output_dir.cpp
+  src/output_lock.cpp
   src/plot_scripts.cpp
   src/process.cpp
   src/progress.cpp

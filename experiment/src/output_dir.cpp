@@ -12,6 +12,7 @@
 #include <filesystem>
 
 #include "lida/error.hpp"
+#include "lida/experiment/output_lock.hpp"
 #include "lida/format.hpp"
 
 namespace lida {
@@ -78,7 +79,8 @@ void FileOutputDir::write_text(const std::string& name, const std::string& text)
   if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..")
     throw RuntimeError("output file name '" + name + "' must be a plain file name");
   const std::string final_path = path(name);
-  const std::string part = final_path + ".part";
+  // Named for this process, so that two runs never write one temporary file.
+  const std::string part = final_path + ".part." + std::to_string(::getpid());
   const int fd = ::open(part.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw RuntimeError("cannot write " + part + ": " + std::strerror(errno));
   try {
@@ -115,7 +117,7 @@ std::vector<std::string> list_output_files(const std::string& dir) {
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     if (!e.is_regular_file()) continue;
     const std::string name = e.path().filename().string();
-    if (name.size() > 5 && name.compare(name.size() - 5, 5, ".part") == 0) continue;
+    if (is_temporary_output(name) || name == kOutputLockName) continue;
     out.push_back(name);
   }
   std::sort(out.begin(), out.end());

@@ -15,6 +15,7 @@
 #include "lida/experiment/distributed.hpp"
 #include "lida/experiment/experiment_file.hpp"
 #include "lida/experiment/output_dir.hpp"
+#include "lida/experiment/output_lock.hpp"
 #include "lida/experiment/plot_scripts.hpp"
 #include "lida/format.hpp"
 #include "mpi_runner.hpp"
@@ -93,10 +94,12 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
   const int rank = distributed ? process_rank() : 0;
 
   Prepared p;
+  std::optional<OutputLock> lock;  // held by rank 0 (the only writer) until the run returns
   std::optional<FileOutputDir> dir;
   auto setup = [&] {
     p = prepare(req, registry);
     if (rank == 0) {
+      lock.emplace(req.out_dir);
       dir.emplace(req.out_dir);
       dir->write_text("effective_config.yaml", p.effective_config);
     }

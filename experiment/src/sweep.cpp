@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <map>
 #include <memory>
@@ -21,6 +22,7 @@
 #include "lida/experiment/distributed.hpp"
 #include "lida/experiment/experiment_file.hpp"
 #include "lida/experiment/output_dir.hpp"
+#include "lida/experiment/output_lock.hpp"
 #include "lida/experiment/plot_scripts.hpp"
 #include "lida/format.hpp"
 #include "lida/protocol.hpp"
@@ -63,6 +65,32 @@ Json summary_shape(Protocol& protocol, const std::vector<ConditionConfig>& condi
   } catch (const std::exception&) {
     return Json();
   }
+}
+
+// Runs `take` on rank 0, the sweep's writer; in an MPI job of several ranks every rank then
+// learns whether it failed and throws too (rank 0 says why, the others end with its exit code).
+void take_on_writer(const SweepRequest& req, const std::function<void()>& take) {
+  const bool writer = process_rank() == 0;
+  std::exception_ptr failure;
+  std::uint8_t kind = 0;  // 1: bad input, 2: a failure
+  if (writer) {
+    try {
+      take();
+    } catch (const ConfigError&) {
+      failure = std::current_exception();
+      kind = 1;
+    } catch (...) {
+      failure = std::current_exception();
+      kind = 2;
+    }
+  }
+  if (req.mpi && process_count() > 1) {
+    const std::vector<mpi::Bytes> all = mpi::all_gather(mpi::Bytes{kind});
+    const std::uint8_t rank0 = all.empty() || all[0].empty() ? 0 : all[0][0];
+    if (!writer && rank0 == 1) throw ConfigError("rank 0 cannot write into " + req.out_dir);
+    if (!writer && rank0 == 2) throw RuntimeError("rank 0 cannot write into " + req.out_dir);
+  }
+  if (failure) std::rethrow_exception(failure);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -308,6 +336,8 @@ SweepOutcome run_sweep(const SweepRequest& req, Registry& registry, std::ostream
   // Rank 0 writes the sweep's files and prints; every rank runs every point (their units are
   // shared among the ranks by run_experiment).
   auto writer = [] { return process_rank() == 0; };
+  std::optional<OutputLock> lock;  // rank 0 holds the directory until the sweep returns
+  take_on_writer(req, [&] { lock.emplace(req.out_dir); });
   FileOutputDir dir(req.out_dir);
   bool yaml_written = false;
   auto write_yaml = [&] {

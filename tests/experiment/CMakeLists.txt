@@ -10,6 +10,7 @@ add_executable(lida_experiment_tests
   support.cpp
   test_experiment_file.cpp
   test_output_dir.cpp
+  test_output_guard.cpp
   test_runner.cpp
   test_hand1d_world.cpp
   test_wolpert1995.cpp

@@ -10,9 +10,9 @@
 
 namespace lida {
 
-// Writes result files into a directory, each atomically: the text goes to NAME.part, which is
-// flushed, synced and renamed to NAME. A failure throws RuntimeError and leaves neither NAME
-// (unless an older complete one was there) nor NAME.part.
+// Writes result files into a directory, each atomically: the text goes to NAME.part.<pid>, which
+// is flushed, synced and renamed to NAME. A failure throws RuntimeError and leaves neither NAME
+// (unless an older complete one was there) nor the temporary file.
 class FileOutputDir final : public OutputDir {
  public:
   // Creates the directory (and its parents) if needed; throws RuntimeError if it cannot.
@@ -37,7 +37,8 @@ class FileOutputDir final : public OutputDir {
 std::string csv_text(const std::string& name, const std::vector<std::string>& columns,
                      const std::vector<Json>& rows);
 
-// The regular files of `dir`, sorted by name, leaving out unfinished NAME.part files.
+// The regular files of `dir`, sorted by name, leaving out unfinished temporary files
+// (is_temporary_output) and the lock file of a run (kOutputLockName).
 std::vector<std::string> list_output_files(const std::string& dir);
 
 }  // namespace lida
