@@ -55,6 +55,8 @@ void add_experiment_commands(CLI::App& app, CommandSet& set) {
                 "distribute the units over the ranks of an MPI job (mpirun, srun); rank 0 writes the outputs, "
                 "which do not depend on the number of ranks (docs/cluster.md)");
   sub->add_flag("--no-plots", o->no_plots, "do not run the protocol's plot script");
+  sub->add_flag("--overwrite", o->overwrite,
+                "when DIR holds an earlier run's files, remove them first (only lida's own files; see docs/experiments.md)");
   sub->add_flag("--strict", o->strict,
                 "exit 3 when a check of the protocol failed (the summary's passed is false or a check is a fail)");
   sub->add_option("--progress", o->progress, "progress on stderr: auto (a bar on a terminal), bar, lines, none")

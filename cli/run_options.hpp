@@ -24,6 +24,7 @@ struct RunOptions {
   unsigned threads = 1;
   bool mpi = false;
   bool no_plots = false;
+  bool overwrite = false;
   std::string progress = "auto";
 };
 
@@ -42,6 +43,7 @@ void fill_request(Request& req, const RunOptions& o, const std::atomic<bool>* st
   req.threads = o.threads;
   req.mpi = o.mpi;
   req.plots = !o.no_plots;
+  req.overwrite = o.overwrite;
   req.progress = progress_mode(o.progress, err);
   req.stop = stop;
 }

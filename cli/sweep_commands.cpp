@@ -45,6 +45,7 @@ void add_sweep_commands(CLI::App& app, CommandSet& set) {
       ->check(integer_in(1, 1024));
   sub->add_flag("--mpi", o->mpi, "run each point's units over the ranks of an MPI job (a build with -DLIDA_WITH_MPI=ON)");
   sub->add_flag("--no-plots", o->no_plots, "draw no plots (neither the points' nor sweep.png)");
+  sub->add_flag("--overwrite", o->overwrite, "when DIR holds an earlier sweep's files, remove them first (only lida's own files)");
   sub->add_option("--progress", o->progress, "progress on stderr: auto (a bar on a terminal), bar, lines, none")
       ->check(CLI::IsMember({"auto", "bar", "lines", "none"}));
   set.add(sub, [o](std::istream&, std::ostream& out, std::ostream& err) { return run_sweep_command(*o, out, err); });

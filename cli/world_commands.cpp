@@ -29,6 +29,7 @@ struct WorldCommand {
   std::map<std::string, std::vector<std::string>> lists;    // given repeatable options
   std::map<std::string, bool> flags;
   std::map<std::string, CLI::Option*> options;              // by option name, to see which were given
+  bool overwrite = false;                                   // --overwrite, for a tool with an `out` option
 };
 
 std::string world_type_of(const RegisteredType& tool) {
@@ -119,7 +120,17 @@ int run_world_command(const WorldCommand& c, Registry& registry, std::ostream& o
   diag.throw_if_any();
   // A tool that writes into --out DIR holds DIR for the run, its figures included.
   std::optional<OutputLock> lock;
-  if (options.values().count("out") != 0 && !options.get_string("out").empty()) lock.emplace(options.get_string("out"));
+  if (options.values().count("out") != 0 && !options.get_string("out").empty()) {
+    const std::string& dir = options.get_string("out");
+    lock.emplace(dir);
+    const std::vector<std::string> files = tool->output_files();
+    OutputKind kind;
+    if (!files.empty()) {
+      kind.marker = files.front();
+      kind.names.assign(files.begin() + 1, files.end());
+    }
+    claim_output_dir(dir, kind, c.overwrite, false);
+  }
   std::vector<WorldToolPlot> plots;
   const int code = tool->run(WorldToolRun{c.file, cfg.world, options, out, err, plots});
   if (code == 0)
@@ -164,6 +175,8 @@ void add_world_commands(CLI::App& app, CommandSet& set, Registry& registry) {
       }
     }
     sub->add_option("--set", c->sets, "override a value: key.path=value, e.g. world.params.dt=0.002 (repeatable)");
+    if (c->options.count("out") != 0)
+      sub->add_flag("--overwrite", c->overwrite, "when the --out directory holds an earlier run's files, remove them first");
     set.add(sub, [c, &registry](std::istream&, std::ostream& out, std::ostream& err) {
       return run_world_command(*c, registry, out, err);
     });

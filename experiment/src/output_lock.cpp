@@ -5,9 +5,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <cstdint>
+#include <system_error>
 
 #include "lida/error.hpp"
 
@@ -36,6 +39,78 @@ std::string holder_pid(int fd) {
     ::usleep(10000);
   }
   return {};
+}
+
+// "a, b/, c, …": the first names of a sorted list, directories marked with a slash.
+std::string some_names(const std::vector<std::string>& names) {
+  std::string s;
+  for (std::size_t i = 0; i < names.size() && i < 3; ++i) s += (i ? ", " : "") + names[i];
+  if (names.size() > 3) s += ", …";
+  return s;
+}
+
+struct Entry {
+  std::string name;  // a directory's with a trailing '/'
+  fs::path path;
+  bool regular = false;
+  bool directory = false;
+};
+
+std::vector<Entry> entries_of(const fs::path& dir) {
+  std::vector<Entry> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    Entry x;
+    x.path = e.path();
+    x.name = e.path().filename().string();
+    if (x.name == kOutputLockName) continue;
+    std::error_code kind_ec;  // an entry that vanished or cannot be read counts as neither
+    x.regular = e.is_regular_file(kind_ec) && !e.is_symlink(kind_ec);
+    x.directory = e.is_directory(kind_ec) && !e.is_symlink(kind_ec);
+    if (x.directory) x.name += "/";
+    out.push_back(std::move(x));
+  }
+  if (ec) throw RuntimeError("cannot read the output directory " + dir.string() + ": " + ec.message());
+  std::sort(out.begin(), out.end(), [](const Entry& a, const Entry& b) { return a.name < b.name; });
+  return out;
+}
+
+bool is_ours(const Entry& e, const OutputKind& kind) {
+  if (!e.regular) return false;
+  if (is_temporary_output(e.name)) return true;
+  if (e.name == kind.marker || std::find(kind.names.begin(), kind.names.end(), e.name) != kind.names.end()) return true;
+  return std::any_of(kind.suffixes.begin(), kind.suffixes.end(), [&](const std::string& s) { return ends_with(e.name, s); });
+}
+
+// What --overwrite removes from `dir`, in order, into `doomed`: the files, then each point
+// directory (its files, its marker, its lock file, itself), then the marker, so that a run
+// killed on the way leaves directories still marked as lida's; in `foreign` what it may not
+// remove (named relative to the top).
+void collect(const fs::path& dir, const std::string& prefix, const OutputKind& kind, std::vector<fs::path>& doomed,
+             std::vector<std::string>& foreign) {
+  std::vector<fs::path> points, whole;
+  bool marked = false;
+  for (const Entry& e : entries_of(dir)) {
+    if (e.regular && e.name == kind.marker) {
+      marked = true;
+    } else if (is_ours(e, kind)) {
+      doomed.push_back(e.path);
+    } else if (e.directory && std::find(kind.dirs.begin(), kind.dirs.end(), e.name.substr(0, e.name.size() - 1)) != kind.dirs.end()) {
+      whole.push_back(e.path);
+    } else if (e.directory && !kind.point_prefix.empty() && e.name.rfind(kind.point_prefix, 0) == 0 &&
+               fs::is_regular_file(e.path / experiment_output_kind().marker)) {
+      points.push_back(e.path);
+    } else {
+      foreign.push_back(prefix + e.name);
+    }
+  }
+  for (const fs::path& w : whole) doomed.push_back(w);
+  for (const fs::path& p : points) {
+    collect(p, prefix + p.filename().string() + "/", experiment_output_kind(), doomed, foreign);
+    if (fs::is_regular_file(p / kOutputLockName)) doomed.push_back(p / kOutputLockName);
+    doomed.push_back(p);
+  }
+  if (marked) doomed.push_back(dir / kind.marker);
 }
 
 }  // namespace
@@ -86,11 +161,54 @@ OutputLock::~OutputLock() {
   ::close(fd_);
 }
 
+OutputKind experiment_output_kind() {
+  OutputKind k;
+  k.marker = "effective_config.yaml";
+  k.names = {"faults.json"};
+  k.dirs = {".units"};
+  k.suffixes = {".csv", ".json", ".md", ".png", ".yaml"};
+  k.resumable = true;
+  return k;
+}
+
+OutputKind sweep_output_kind() {
+  OutputKind k;
+  k.marker = "sweep.yaml";
+  k.names = {"sweep.csv", "checks.csv", "sweep.png"};
+  k.point_prefix = "point-";
+  k.resumable = true;
+  return k;
+}
+
 bool is_temporary_output(const std::string& name) {
   if (ends_with(name, ".part")) return true;
   const std::size_t at = name.rfind(".part.");
   return at != std::string::npos && at + 6 < name.size() &&
          name.find_first_not_of("0123456789", at + 6) == std::string::npos;
+}
+
+void claim_output_dir(const std::string& dir, const OutputKind& kind, bool overwrite, bool resume) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return;
+  const std::vector<Entry> entries = entries_of(dir);
+  if (entries.empty() || resume) return;
+  std::vector<std::string> names;
+  for (const Entry& e : entries) names.push_back(e.name);
+  if (!overwrite)
+    throw dir_error(dir, "this output directory already holds files of another run (" + some_names(names) +
+                             "); pass --overwrite to replace them" +
+                             (kind.resumable ? " or --resume to continue that run" : std::string()));
+  if (!fs::is_regular_file(fs::path(dir) / kind.marker, ec))
+    throw dir_error(dir, "--overwrite clears only a lida output directory, and this one holds no " + kind.marker + " (it holds " +
+                             some_names(names) + "); empty it yourself or choose another directory");
+  std::vector<fs::path> doomed;
+  std::vector<std::string> foreign;
+  collect(dir, "", kind, doomed, foreign);
+  if (!foreign.empty())
+    throw dir_error(dir, "--overwrite clears only the files lida writes, and this directory also holds " + some_names(foreign) +
+                             " (not written by lida); move them away or choose another directory");
+  for (const fs::path& p : doomed)
+    if (fs::remove_all(p, ec) == static_cast<std::uintmax_t>(-1) || ec) throw RuntimeError("--overwrite: cannot remove " + p.string() + ": " + ec.message());
 }
 
 }  // namespace lida

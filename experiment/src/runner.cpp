@@ -100,6 +100,7 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
     p = prepare(req, registry);
     if (rank == 0) {
       lock.emplace(req.out_dir);
+      claim_output_dir(req.out_dir, experiment_output_kind(), req.overwrite, req.resume);
       dir.emplace(req.out_dir);
       dir->write_text("effective_config.yaml", p.effective_config);
     }

@@ -275,6 +275,8 @@ SweepPlan validate_sweep(const SweepRequest& req, Registry& registry) {
     er.threads = req.threads;
     er.mpi = req.mpi;
     er.plots = req.plots;
+    er.overwrite = req.overwrite;
+    er.resume = req.resume;
     er.progress = req.progress;
     er.stop = req.stop;
     er.log_sink = req.log_sink;
@@ -337,7 +339,10 @@ SweepOutcome run_sweep(const SweepRequest& req, Registry& registry, std::ostream
   // shared among the ranks by run_experiment).
   auto writer = [] { return process_rank() == 0; };
   std::optional<OutputLock> lock;  // rank 0 holds the directory until the sweep returns
-  take_on_writer(req, [&] { lock.emplace(req.out_dir); });
+  take_on_writer(req, [&] {
+    lock.emplace(req.out_dir);
+    claim_output_dir(req.out_dir, sweep_output_kind(), req.overwrite, req.resume);
+  });
   FileOutputDir dir(req.out_dir);
   bool yaml_written = false;
   auto write_yaml = [&] {

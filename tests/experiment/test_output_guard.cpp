@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <filesystem>
 #include <string>
 #include <thread>
 #include <vector>
@@ -92,3 +93,73 @@ TEST_CASE("two runs into one --out: the second refuses at once naming the holder
   CHECK_THAT(read_file(out + "/effective_config.yaml"), Contains("\nseed: 3\n"));
 }
 
+TEST_CASE("a rerun into a finished --out is refused and changes nothing, --overwrite replaces lida's files only",
+          "[experiment][cli][output_dir]") {
+  const std::string dir = fresh_dir("rerun");
+  const std::string file = write_experiment(dir, "movements: 60, units: 2");
+  const std::string out = dir + "/out";
+  REQUIRE(run_cli(file + " --out " + out + " --no-plots").code == 0);
+  const std::vector<std::string> files = files_in(out);
+  std::vector<std::string> before;
+  for (const auto& f : files) before.push_back(read_file(out + "/" + f));
+
+  const Run again = run_cli(file + " --out " + out + " --no-plots --seed 4");
+  CHECK(again.code == 2);
+  CHECK(again.err == "lida: configuration error:\n  --out " + out +
+                         ": this output directory already holds files of another run (bias_variance.csv, "
+                         "bias_variance_by_eta.csv, effective_config.yaml, …); pass --overwrite to replace them or --resume "
+                         "to continue that run\n");
+  REQUIRE(files_in(out) == files);
+  for (std::size_t i = 0; i < files.size(); ++i) CHECK(read_file(out + "/" + files[i]) == before[i]);
+
+  // --overwrite: the new run's files only (an old file the new run does not write is gone too).
+  write_file(out + "/faults.json", "[]\n");
+  write_file(out + "/trials.csv.part.99999", "half");
+  const Run over = run_cli(file + " --out " + out + " --no-plots --seed 4 --overwrite");
+  CHECK(over.code == 0);
+  CHECK(files_in(out) == files);
+  CHECK_THAT(read_file(out + "/effective_config.yaml"), Contains("\nseed: 4\n"));
+
+  // Never what lida did not write: refused, nothing removed.
+  write_file(out + "/notes.txt", "mine\n");
+  std::filesystem::create_directories(out + "/extra");
+  const Run foreign = run_cli(file + " --out " + out + " --no-plots --overwrite");
+  CHECK(foreign.code == 2);
+  CHECK(foreign.err == "lida: configuration error:\n  --out " + out +
+                           ": --overwrite clears only the files lida writes, and this directory also holds extra/, notes.txt "
+                           "(not written by lida); move them away or choose another directory\n");
+  CHECK(exists(out + "/effective_config.yaml"));
+  CHECK(exists(out + "/notes.txt"));
+
+  // A directory that is no lida output directory is never cleared.
+  const std::string other = dir + "/other";
+  std::filesystem::create_directories(other);
+  write_file(other + "/data.csv", "x\n1\n");
+  const Run stranger = run_cli(file + " --out " + other + " --no-plots --overwrite");
+  CHECK(stranger.code == 2);
+  CHECK(stranger.err == "lida: configuration error:\n  --out " + other +
+                            ": --overwrite clears only a lida output directory, and this one holds no effective_config.yaml "
+                            "(it holds data.csv); empty it yourself or choose another directory\n");
+  CHECK(read_file(other + "/data.csv") == "x\n1\n");
+}
+
+TEST_CASE("a rerun with --overwrite killed with SIGKILL leaves no old file beside its effective_config.yaml",
+          "[experiment][cli][output_dir]") {
+  const std::string dir = fresh_dir("killed-rerun");
+  const std::string old_file = write_experiment(dir, "movements: 60, units: 2");
+  const std::string out = dir + "/out";
+  REQUIRE(run_cli(old_file + " --out " + out + " --no-plots").code == 0);
+  const std::string file = dir + "/long.yaml";
+  write_file(file, "name: long\nagent: agent.yaml\nseed: 3\nplots: false\nprotocol:\n  type: wolpert1995\n"
+                   "  params: {movements: 400000, units: 2}\n");
+  const Child c = spawn_lida({"experiment", file, "--out", out, "--no-plots", "--overwrite"}, dir + "/rerun");
+  wait_for_text(c.err_file, "experiment long:");
+  REQUIRE(::kill(c.pid, SIGKILL) == 0);
+  CHECK(wait_child(c) == 128 + SIGKILL);
+  // The new run's effective configuration, its lock file (its process died with the lock), nothing else.
+  CHECK(files_in(out) == std::vector<std::string>{".lida.lock", "effective_config.yaml"});
+  CHECK_THAT(read_file(out + "/effective_config.yaml"), Contains("name: long"));
+  // The next run takes the dead run's lock over.
+  CHECK(run_cli(old_file + " --out " + out + " --no-plots --overwrite").code == 0);
+  CHECK_FALSE(exists(out + "/.lida.lock"));
+}

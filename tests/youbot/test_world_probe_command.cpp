@@ -68,6 +68,18 @@ TEST_CASE("lida world probe: given masses, no plotting without Python, no files 
   CHECK(j.at("results")[0].at("mass_kg").get<double>() == 0.25);
   CHECK_FALSE(std::filesystem::exists(out + "/pose.png"));
 
+  // A second probe into the same directory needs --overwrite.
+  const auto again = run_lida("world probe config/worlds/youbot.yaml --mass 0.2 --out '" + out + "'");
+  CHECK(again.exit_code == 2);
+  CHECK(again.err == "lida: configuration error:\n  --out " + out +
+                         ": this output directory already holds files of another run (probe.json); pass --overwrite to "
+                         "replace them\n");
+  CHECK(nlohmann::json::parse(read_text(out + "/probe.json")).at("results")[0].at("mass_kg").get<double>() == 0.25);
+  const auto over = run_lida("world probe config/worlds/youbot.yaml --mass 0.2 --overwrite --out '" + out + "'",
+                             "LIDA_PYTHON=/nonexistent/python3 ");
+  CHECK(over.exit_code == 0);
+  CHECK(nlohmann::json::parse(read_text(out + "/probe.json")).at("results")[0].at("mass_kg").get<double>() == 0.2);
+
   const auto plain = run_lida("world probe config/worlds/youbot.yaml --mass 0.1 --set world.params.solver_iterations=20");
   INFO(plain.out << plain.err);
   CHECK(plain.exit_code == 0);

@@ -40,6 +40,9 @@ class WorldTool {
   // Runs the command and returns its exit code; throws ConfigError for bad input (exit 2)
   // and RuntimeError for a failure (exit 1).
   virtual int run(const WorldToolRun& run) = 0;
+  // The files the tool writes into the directory of its `out` option, if it has one, the
+  // first one in every such directory: what `--overwrite` may remove.
+  virtual std::vector<std::string> output_files() const { return {}; }
 };
 
 }  // namespace lida

@@ -4,6 +4,7 @@
 // of one run only (docs/experiments.md, "The output directory").
 
 #include <string>
+#include <vector>
 
 namespace lida {
 
@@ -26,7 +27,31 @@ class OutputLock {
   int fd_ = -1;
 };
 
+// The files a kind of run writes into its output directory: what `--overwrite` may clear.
+struct OutputKind {
+  std::string marker;                  // a file every such directory holds once a run started
+  std::vector<std::string> names;      // the files it writes by name
+  std::vector<std::string> suffixes;   // and the files it writes by kind (".csv", ".png", …)
+  std::vector<std::string> dirs;       // the subdirectories it writes, removed whole
+  std::string point_prefix;            // subdirectories of that prefix holding an experiment's files (a sweep's points)
+  bool resumable = false;              // whether the command has --resume
+};
+
+// An experiment's files: effective_config.yaml, the CSV, JSON, Markdown, PNG and YAML files its
+// protocol, its plot script and the runner (faults.json) write, and the units kept for a
+// resume (.units/).
+OutputKind experiment_output_kind();
+// A sweep's files: sweep.yaml, sweep.csv, checks.csv, sweep.png and point-*/ (experiments).
+OutputKind sweep_output_kind();
+
 // Whether `name` is a temporary file of a run (NAME.part, NAME.part.<pid>, .NAME.<pid>.part).
 bool is_temporary_output(const std::string& name);
+
+// Before a run writes into DIR (holding its OutputLock): an empty DIR (or none, or one with
+// only the lock file) is fine; so is any DIR with `resume`. Otherwise, without `overwrite`, a
+// ConfigError: DIR holds files of another run. With `overwrite`, the files of `kind` are
+// removed first; a DIR without kind.marker, or holding anything the run did not write (other
+// files, other subdirectories), is a ConfigError naming them, and nothing is removed.
+void claim_output_dir(const std::string& dir, const OutputKind& kind, bool overwrite, bool resume);
 
 }  // namespace lida

@@ -34,6 +34,11 @@ struct ExperimentRequest {
   bool plots = true;                  // false: --no-plots (the file's `plots` still counts)
   // --strict: experiment_main returns 3 when a check of the protocol failed (see experiment_main).
   bool strict = false;
+  // --overwrite: a DIR holding an earlier run's files is cleared of them first; --resume:
+  // continue the run in DIR. Without either, a DIR that holds files is refused
+  // (claim_output_dir in lida/experiment/output_lock.hpp).
+  bool overwrite = false;
+  bool resume = false;
   ProgressMode progress = ProgressMode::kLines;
   // Set (e.g. by a SIGINT handler) to stop: units finish their current trial and stop, the
   // completed trials are kept and written. nullptr: never.

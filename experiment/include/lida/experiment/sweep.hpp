@@ -34,6 +34,8 @@ struct SweepRequest {
   unsigned threads = 1;               // --threads, for each point's units
   bool mpi = false;                   // --mpi, passed to each point (ExperimentRequest::mpi)
   bool plots = true;                  // false: --no-plots (no per-point plots, no sweep.png)
+  bool overwrite = false;             // --overwrite: clear an earlier sweep's files from DIR first
+  bool resume = false;                // --resume: continue the sweep in DIR
   ProgressMode progress = ProgressMode::kLines;
   const std::atomic<bool>* stop = nullptr;  // set to stop (SIGINT); nullptr: never
   spdlog::sink_ptr log_sink;                // the agents' logs (nullptr: stderr)

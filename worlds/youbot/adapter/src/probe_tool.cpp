@@ -46,6 +46,8 @@ class ProbeTool final : public WorldTool {
                        "object mass in kg (repeatable; default 0.1, 0.2, 0.3)", "kg");
   }
 
+  std::vector<std::string> output_files() const override { return {"probe.json", "pose.png", "lift_response.png"}; }
+
   int run(const WorldToolRun& r) override {
     std::ostream& out = r.out;
     Diagnostics diag;
