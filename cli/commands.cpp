@@ -30,7 +30,11 @@ namespace lida::cli {
 namespace {
 
 std::atomic<bool> g_interrupted{false};
-extern "C" void on_sigint(int) { g_interrupted = true; }
+std::atomic<int> g_signal{0};
+extern "C" void on_stop_signal(int signal) {
+  g_signal = signal;
+  g_interrupted = true;
+}
 
 struct RunOptions {
   std::string agent;
@@ -105,7 +109,9 @@ int cmd_run(const RunOptions& o, std::istream& in, std::ostream& out, std::ostre
   }
   const std::int64_t ticks = o.ticks >= 0 ? o.ticks : cfg.ticks.count;
   g_interrupted = false;
-  auto previous = std::signal(SIGINT, on_sigint);
+  g_signal = 0;
+  auto previous_int = std::signal(SIGINT, on_stop_signal);
+  auto previous_term = std::signal(SIGTERM, on_stop_signal);
   bool quit = false;
   agent.start();
   if (o.step) {
@@ -115,7 +121,8 @@ int cmd_run(const RunOptions& o, std::istream& in, std::ostream& out, std::ostre
     agent.run_until([] { return g_interrupted.load(); }, ticks);
   }
   agent.stop();
-  std::signal(SIGINT, previous);
+  std::signal(SIGINT, previous_int);
+  std::signal(SIGTERM, previous_term);
   if (trace) {
     agent.remove_sink(trace.get());
     trace->close();
@@ -123,7 +130,8 @@ int cmd_run(const RunOptions& o, std::istream& in, std::ostream& out, std::ostre
   // With the trace on standard output, the closing line goes to standard error.
   (trace_out ? err : out) << "ran " << agent.current_tick() << " ticks, " << agent.current_cycle() << " cognitive cycles"
       << (quit ? " (quit)" : "") << (g_interrupted ? " (interrupted)" : "") << "\n";
-  return g_interrupted ? 130 : 0;
+  if (!g_interrupted) return 0;
+  return g_signal == SIGTERM ? 143 : 130;
 }
 
 int cmd_validate(const std::string& file, const std::vector<std::string>& sets, std::ostream& out) {

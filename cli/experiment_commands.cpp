@@ -42,7 +42,7 @@ void add_experiment_commands(CLI::App& app, CommandSet& set) {
   auto o = std::make_shared<ExperimentOptions>();
   auto* sub = app.add_subcommand("experiment",
                                  "Run an experiment file: its protocol's trials on agents built from its agent file; "
-                                 "exit 0 done, 130 interrupted (completed trials kept), 2 bad configuration, 1 failure, "
+                                 "exit 0 done, 130 interrupted by Ctrl-C and 143 by SIGTERM (completed trials kept), 2 bad configuration, 1 failure, "
                                  "3 a check failed (with --strict)");
   sub->add_option("experiment", o->file, "experiment file (YAML)")->required();
   sub->add_option("--out", o->out, "output directory (created if needed)")->required()->check(non_empty_path());

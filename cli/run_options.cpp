@@ -11,7 +11,11 @@ namespace lida::cli {
 namespace {
 
 std::atomic<bool> g_stop{false};
-extern "C" void on_run_sigint(int) { g_stop = true; }
+std::atomic<int> g_signal{0};
+extern "C" void on_run_signal(int signal) {
+  g_signal = signal;
+  g_stop = true;
+}
 
 }  // namespace
 
@@ -32,16 +36,23 @@ Registry command_registry() {
 
 int run_interruptible(const std::function<int(const std::atomic<bool>* stop)>& body) {
   g_stop = false;
-  auto previous = std::signal(SIGINT, on_run_sigint);
+  g_signal = 0;
+  auto previous_int = std::signal(SIGINT, on_run_signal);
+  auto previous_term = std::signal(SIGTERM, on_run_signal);
+  auto restore = [&] {
+    std::signal(SIGINT, previous_int);
+    std::signal(SIGTERM, previous_term);
+  };
   int code = 1;
   try {
     code = body(&g_stop);
   } catch (...) {
-    std::signal(SIGINT, previous);
+    restore();
     throw;
   }
-  std::signal(SIGINT, previous);
-  return code;
+  restore();
+  // Stopped by SIGTERM (a time limit): 128 + 15, as if the signal had ended the process.
+  return code == 130 && g_signal == SIGTERM ? 143 : code;
 }
 
 }  // namespace lida::cli

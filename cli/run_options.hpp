@@ -1,7 +1,7 @@
 #pragma once
 
 // What `lida experiment` and `lida sweep` share: the options both take, the request they fill,
-// the registry they load and Ctrl-C, which stops a run after the trials under way.
+// the registry they load and Ctrl-C or SIGTERM, which stop a run after the trials under way.
 
 #include <atomic>
 #include <cstdint>
@@ -51,8 +51,10 @@ void fill_request(Request& req, const RunOptions& o, const std::atomic<bool>* st
 // The built-in types and the plugins of LIDA_PLUGIN_PATH.
 Registry command_registry();
 
-// Runs `body` with SIGINT (Ctrl-C) setting the flag it is given instead of ending the process;
-// the previous handler is restored afterwards. Returns what `body` returns.
+// Runs `body` with SIGINT (Ctrl-C) and SIGTERM (`timeout`, systemd, a batch system's time
+// limit) setting the flag it is given instead of ending the process; the previous handlers are
+// restored afterwards. Returns what `body` returns, except that an interrupted run (130) that
+// SIGTERM stopped returns 143.
 int run_interruptible(const std::function<int(const std::atomic<bool>* stop)>& body);
 
 }  // namespace lida::cli

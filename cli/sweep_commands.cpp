@@ -32,7 +32,7 @@ void add_sweep_commands(CLI::App& app, CommandSet& set) {
   auto o = std::make_shared<RunOptions>();
   auto* sub = app.add_subcommand("sweep",
                                  "Run an experiment over a grid of parameter values, one complete experiment per point; "
-                                 "exit 0 done, 130 interrupted (completed points kept), 2 bad configuration, 1 failure");
+                                 "exit 0 done, 130 interrupted by Ctrl-C and 143 by SIGTERM (completed points kept), 2 bad configuration, 1 failure");
   sub->add_option("sweep", o->file, "sweep file (YAML)")->required();
   sub->add_option("--out", o->out, "output directory (created if needed): DIR/point-NNN/, sweep.csv, sweep.yaml, sweep.png")
       ->required()

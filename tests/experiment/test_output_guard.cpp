@@ -93,6 +93,28 @@ TEST_CASE("two runs into one --out: the second refuses at once naming the holder
   CHECK_THAT(read_file(out + "/effective_config.yaml"), Contains("\nseed: 3\n"));
 }
 
+TEST_CASE("SIGTERM mid-run of a reduced paper experiment: exit 143, the finished trials kept, the summary interrupted",
+          "[experiment][cli][interrupt][slow]") {
+  const std::string dir = fresh_dir("sigterm");
+  const std::string out = dir + "/paper";
+  const Child c = spawn_lida({"experiment", std::string(LIDA_SOURCE_DIR) + "/config/experiments/paper.yaml", "--out", out, "--no-plots",
+                              "--progress", "lines", "--set", "protocol.params.blocks=2", "--set",
+                              "protocol.params.sequences=2", "--set", "protocol.params.experiments=[exp1, exp2]"},
+                             dir + "/run");
+  wait_for_text(c.err_file, "progress: ");
+  REQUIRE(::kill(c.pid, SIGTERM) == 0);
+  const int code = wait_child(c);
+  const std::string err = read_file(c.err_file), listing = read_file(c.out_file);
+  INFO(err);
+  CHECK(code == 143);
+  CHECK_THAT(listing, Contains("(interrupted: the completed trials are kept)"));
+  CHECK_THAT(read_file(out + "/summary.json"), Contains("\"interrupted\": true"));
+  const auto rows = parse_csv(read_file(out + "/trials.csv"));
+  CHECK(rows.size() >= 2);
+  for (const auto& r : rows) CHECK(r.size() == rows.front().size());
+  for (const auto& f : files_in(out)) CHECK(f.find(".part") == std::string::npos);
+}
+
 TEST_CASE("a rerun into a finished --out is refused and changes nothing, --overwrite replaces lida's files only",
           "[experiment][cli][output_dir]") {
   const std::string dir = fresh_dir("rerun");

@@ -205,6 +205,21 @@ TEST_CASE("a trace is written through a symlink, into a FIFO and to stdout, and 
   CHECK_THAT(directory.err, Contains("lida: error: cannot open trace file '" + dir + "': it is a directory"));
 }
 
+TEST_CASE("lida run stops at SIGTERM as at Ctrl-C, with exit 143 and its trace complete", "[cli][interrupt]") {
+  const std::string dir = lida::test::temp_dir();
+  const std::string script = "cd '" + std::string(LIDA_SOURCE_DIR) + "' && ('" + LIDA_BINARY +
+                             "' run config/agents/plugin_demo.yaml --ticks 1000000000 --trace '" + dir +
+                             "/term.jsonl' > '" + dir + "/term.out' 2>&1 & p=$!; sleep 1; kill -TERM $p; wait $p; echo $? > '" +
+                             dir + "/term.code')";
+  REQUIRE(std::system(script.c_str()) == 0);
+  CHECK(lida::test::read_file(dir + "/term.code") == "143\n");
+  CHECK_THAT(lida::test::read_file(dir + "/term.out"), Contains(" (interrupted)\n"));
+  const std::string trace = lida::test::read_file(dir + "/term.jsonl");
+  REQUIRE(!trace.empty());
+  CHECK(trace.back() == '\n');
+  CHECK_THAT(trace, Contains(R"("event":"stop")"));
+}
+
 TEST_CASE("stepping is driven through a pipe: cycle, tick, print, continue", "[cli][step]") {
   auto r = run_lida("run config/agents/plugin_demo.yaml --ticks 100 --step", "\n\nt\nt 4\np pilot\np nobody\np world\nc\n");
   INFO(r.out);
