@@ -42,7 +42,7 @@ void add_experiment_commands(CLI::App& app, CommandSet& set) {
   auto o = std::make_shared<ExperimentOptions>();
   auto* sub = app.add_subcommand("experiment",
                                  "Run an experiment file: its protocol's trials on agents built from its agent file; "
-                                 "exit 0 done, 130 interrupted (completed trials kept), 2 bad configuration, 1 failure, "
+                                 "exit 0 done, 130 interrupted by Ctrl-C and 143 by SIGTERM (completed trials kept), 2 bad configuration, 1 failure, "
                                  "3 a check failed (with --strict)");
   sub->add_option("experiment", o->file, "experiment file (YAML)")->required();
   sub->add_option("--out", o->out, "output directory (created if needed)")->required()->check(non_empty_path());
@@ -58,6 +58,8 @@ void add_experiment_commands(CLI::App& app, CommandSet& set) {
   sub->add_flag("--resume", o->resume,
                 "continue the interrupted run in --out (the same files and options; --threads may differ): only the "
                 "units it did not finish run, and the files end as those of an uninterrupted run");
+  sub->add_flag("--overwrite", o->overwrite,
+                "when DIR holds an earlier run's files, remove them first (only lida's own files; see docs/experiments.md)");
   sub->add_flag("--strict", o->strict,
                 "exit 3 when a check of the protocol failed (the summary's passed is false or a check is a fail)");
   sub->add_option("--progress", o->progress, "progress on stderr: auto (a bar on a terminal), bar, lines, none")

@@ -32,7 +32,7 @@ void add_sweep_commands(CLI::App& app, CommandSet& set) {
   auto o = std::make_shared<RunOptions>();
   auto* sub = app.add_subcommand("sweep",
                                  "Run an experiment over a grid of parameter values, one complete experiment per point; "
-                                 "exit 0 done, 130 interrupted (completed points kept), 2 bad configuration, 1 failure");
+                                 "exit 0 done, 130 interrupted by Ctrl-C and 143 by SIGTERM (completed points kept), 2 bad configuration, 1 failure");
   sub->add_option("sweep", o->file, "sweep file (YAML)")->required();
   sub->add_option("--out", o->out, "output directory (created if needed): DIR/point-NNN/, sweep.csv, sweep.yaml, sweep.png")
       ->required()
@@ -48,6 +48,7 @@ void add_sweep_commands(CLI::App& app, CommandSet& set) {
   sub->add_flag("--resume", o->resume,
                 "continue the interrupted sweep in --out (the same files and options): finished points are kept, "
                 "the interrupted one resumes, and the files end as those of an uninterrupted sweep");
+  sub->add_flag("--overwrite", o->overwrite, "when DIR holds an earlier sweep's files, remove them first (only lida's own files)");
   sub->add_option("--progress", o->progress, "progress on stderr: auto (a bar on a terminal), bar, lines, none")
       ->check(CLI::IsMember({"auto", "bar", "lines", "none"}));
   set.add(sub, [o](std::istream&, std::ostream& out, std::ostream& err) { return run_sweep_command(*o, out, err); });

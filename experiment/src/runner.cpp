@@ -18,6 +18,7 @@
 #include "lida/experiment/distributed.hpp"
 #include "lida/experiment/experiment_file.hpp"
 #include "lida/experiment/output_dir.hpp"
+#include "lida/experiment/output_lock.hpp"
 #include "lida/experiment/plot_scripts.hpp"
 #include "lida/experiment/unit_store.hpp"
 #include "lida/format.hpp"
@@ -106,6 +107,7 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
   const int rank = distributed ? process_rank() : 0;
 
   Prepared p;
+  std::optional<OutputLock> lock;  // held by rank 0 (the only writer) until the run returns
   std::optional<FileOutputDir> dir;
   std::optional<UnitStore> store;  // rank 0
   bool already_complete = false;
@@ -113,7 +115,9 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
   auto setup = [&] {
     p = prepare(req, registry);
     if (rank != 0) return;
+    lock.emplace(req.out_dir);
     if (req.resume) check_same_config(req.out_dir, "effective_config.yaml", p.effective_config);
+    claim_output_dir(req.out_dir, experiment_output_kind(), req.overwrite, req.resume);
     dir.emplace(req.out_dir);
     store.emplace(req.out_dir);
     if (!req.resume) {

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <map>
 #include <memory>
@@ -21,6 +22,7 @@
 #include "lida/experiment/distributed.hpp"
 #include "lida/experiment/experiment_file.hpp"
 #include "lida/experiment/output_dir.hpp"
+#include "lida/experiment/output_lock.hpp"
 #include "lida/experiment/plot_scripts.hpp"
 #include "lida/experiment/unit_store.hpp"
 #include "lida/format.hpp"
@@ -64,6 +66,32 @@ Json summary_shape(Protocol& protocol, const std::vector<ConditionConfig>& condi
   } catch (const std::exception&) {
     return Json();
   }
+}
+
+// Runs `take` on rank 0, the sweep's writer; in an MPI job of several ranks every rank then
+// learns whether it failed and throws too (rank 0 says why, the others end with its exit code).
+void take_on_writer(const SweepRequest& req, const std::function<void()>& take) {
+  const bool writer = process_rank() == 0;
+  std::exception_ptr failure;
+  std::uint8_t kind = 0;  // 1: bad input, 2: a failure
+  if (writer) {
+    try {
+      take();
+    } catch (const ConfigError&) {
+      failure = std::current_exception();
+      kind = 1;
+    } catch (...) {
+      failure = std::current_exception();
+      kind = 2;
+    }
+  }
+  if (req.mpi && process_count() > 1) {
+    const std::vector<mpi::Bytes> all = mpi::all_gather(mpi::Bytes{kind});
+    const std::uint8_t rank0 = all.empty() || all[0].empty() ? 0 : all[0][0];
+    if (!writer && rank0 == 1) throw ConfigError("rank 0 cannot write into " + req.out_dir);
+    if (!writer && rank0 == 2) throw RuntimeError("rank 0 cannot write into " + req.out_dir);
+  }
+  if (failure) std::rethrow_exception(failure);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -248,6 +276,8 @@ SweepPlan validate_sweep(const SweepRequest& req, Registry& registry) {
     er.threads = req.threads;
     er.mpi = req.mpi;
     er.plots = req.plots;
+    er.overwrite = req.overwrite;
+    er.resume = req.resume;
     er.progress = req.progress;
     er.stop = req.stop;
     er.log_sink = req.log_sink;
@@ -310,7 +340,12 @@ SweepOutcome run_sweep(const SweepRequest& req, Registry& registry, std::ostream
   // shared among the ranks by run_experiment).
   auto writer = [] { return process_rank() == 0; };
   // --resume: the sweep in DIR must be this one; its sweep.yaml stays as it is.
-  if (req.resume) check_same_config(req.out_dir, "sweep.yaml", sweep_yaml(plan, req));
+  std::optional<OutputLock> lock;  // rank 0 holds the directory until the sweep returns
+  take_on_writer(req, [&] {
+    lock.emplace(req.out_dir);
+    if (req.resume) check_same_config(req.out_dir, "sweep.yaml", sweep_yaml(plan, req));
+    claim_output_dir(req.out_dir, sweep_output_kind(), req.overwrite, req.resume);
+  });
   FileOutputDir dir(req.out_dir);
   bool yaml_written = req.resume;
   auto write_yaml = [&] {

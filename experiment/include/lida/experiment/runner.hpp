@@ -32,9 +32,13 @@ struct ExperimentRequest {
   // rank 0 writes files and prints. Without an MPI build this is a usage error.
   bool mpi = false;
   bool plots = true;                  // false: --no-plots (the file's `plots` still counts)
-  bool resume = false;                // --resume: continue the run in out_dir (see run_experiment)
   // --strict: experiment_main returns 3 when a check of the protocol failed (see experiment_main).
   bool strict = false;
+  // --overwrite: a DIR holding an earlier run's files is cleared of them first; --resume:
+  // continue the run in DIR. Without either, a DIR that holds files is refused
+  // (claim_output_dir in lida/experiment/output_lock.hpp).
+  bool overwrite = false;
+  bool resume = false;  // see run_experiment
   ProgressMode progress = ProgressMode::kLines;
   // Set (e.g. by a SIGINT handler) to stop: units finish their current trial and stop, the
   // completed trials are kept and written. nullptr: never.
