@@ -115,6 +115,9 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
   auto setup = [&] {
     p = prepare(req, registry);
     if (rank != 0) return;
+    // --resume checks DIR before the lock (which would make DIR: "nothing to resume" leaves no
+    // trace) and again once it holds it (no other run can change DIR then).
+    if (req.resume) check_same_config(req.out_dir, "effective_config.yaml", p.effective_config);
     lock.emplace(req.out_dir);
     if (req.resume) check_same_config(req.out_dir, "effective_config.yaml", p.effective_config);
     claim_output_dir(req.out_dir, experiment_output_kind(), req.overwrite, req.resume);

@@ -342,6 +342,8 @@ SweepOutcome run_sweep(const SweepRequest& req, Registry& registry, std::ostream
   // --resume: the sweep in DIR must be this one; its sweep.yaml stays as it is.
   std::optional<OutputLock> lock;  // rank 0 holds the directory until the sweep returns
   take_on_writer(req, [&] {
+    // --resume: checked before the lock (which would make DIR) and again while holding it.
+    if (req.resume) check_same_config(req.out_dir, "sweep.yaml", sweep_yaml(plan, req));
     lock.emplace(req.out_dir);
     if (req.resume) check_same_config(req.out_dir, "sweep.yaml", sweep_yaml(plan, req));
     claim_output_dir(req.out_dir, sweep_output_kind(), req.overwrite, req.resume);

@@ -178,8 +178,10 @@ TEST_CASE("a rerun with --overwrite killed with SIGKILL leaves no old file besid
   wait_for_text(c.err_file, "experiment long:");
   REQUIRE(::kill(c.pid, SIGKILL) == 0);
   CHECK(wait_child(c) == 128 + SIGKILL);
-  // The new run's effective configuration, its lock file (its process died with the lock), nothing else.
-  CHECK(files_in(out) == std::vector<std::string>{".lida.lock", "effective_config.yaml"});
+  // The new run's effective configuration, its lock file (its process died with the lock) and
+  // its folder of finished units for --resume (none finished), nothing else.
+  CHECK(files_in(out) == std::vector<std::string>{".lida.lock", ".units", "effective_config.yaml"});
+  CHECK(files_in(out + "/.units").empty());
   CHECK_THAT(read_file(out + "/effective_config.yaml"), Contains("name: long"));
   // The next run takes the dead run's lock over.
   CHECK(run_cli(old_file + " --out " + out + " --no-plots --overwrite").code == 0);
