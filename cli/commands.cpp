@@ -3,6 +3,7 @@
 #include "world_commands.hpp"
 #include "experiment_commands.hpp"
 #include "sweep_commands.hpp"
+#include "validate_commands.hpp"
 #include "bench_paper.hpp"
 #include "option_checks.hpp"
 
@@ -111,18 +112,6 @@ int cmd_run(const RunOptions& o, std::istream& in, std::ostream& out, std::ostre
   return g_interrupted ? 130 : 0;
 }
 
-int cmd_validate(const std::string& file, const std::vector<std::string>& sets, std::ostream& out) {
-  Registry reg = make_registry();
-  std::vector<Override> ovs;
-  for (const auto& s : sets) ovs.push_back(parse_override(s));
-  AgentConfig cfg = load_agent_config(file, ovs, reg);
-  auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(std::cerr, true);
-  Agent agent(cfg, reg, sink);  // module-level checks happen when the modules are configured
-  out << file << ": valid (" << cfg.modules.size() << " modules, " << cfg.tasks.size() << " tasks"
-      << (cfg.world.present ? ", world " + cfg.world.type : std::string()) << ")\n";
-  return 0;
-}
-
 void print_manifest(const RegisteredType& t, bool markdown, std::ostream& out) {
   const Manifest& m = t.manifest;
   if (markdown) {
@@ -220,12 +209,6 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
   run->add_option("--real-time", ro.real_time, "pace ticks to wall time: factor × ticks.duration_s per tick (0 = off)")
       ->check(finite_number_from(0.0));
 
-  std::string vfile;
-  std::vector<std::string> vsets;
-  auto* validate = app.add_subcommand("validate", "Check an agent file; exit 0 when valid, 2 with all errors");
-  validate->add_option("file", vfile, "agent file (YAML)")->required();
-  validate->add_option("--set", vsets, "override a parameter before validating (repeatable)");
-
   std::vector<std::string> lplugins;
   std::string lkind;
   bool lmarkdown = false;
@@ -254,7 +237,6 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
 
   CommandSet commands;
   commands.add(run, [&](std::istream& i, std::ostream& o, std::ostream& e) { return cmd_run(ro, i, o, e); });
-  commands.add(validate, [&](std::istream&, std::ostream& o, std::ostream&) { return cmd_validate(vfile, vsets, o); });
   commands.add(list, [&](std::istream&, std::ostream& o, std::ostream&) { return cmd_list(lplugins, lkind, lmarkdown, o); });
   commands.add(btick, [&](std::istream&, std::ostream& o, std::ostream&) {
     const TickBenchResult r = bench_tick(btasks, bticks);
@@ -278,6 +260,7 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
     for (const auto& d : e.diagnostics()) err << "  " << d.format() << "\n";
     return 2;
   }
+  add_validate_commands(app, commands);
   add_world_commands(app, commands, world_types);
   add_experiment_commands(app, commands);
   add_sweep_commands(app, commands);

@@ -112,7 +112,7 @@ TEST_CASE("lida validate and lida run take the world file", "[youbot][world][cli
   const auto v = run_lida("validate config/worlds/youbot.yaml");
   INFO(v.out << v.err);
   CHECK(v.exit_code == 0);
-  CHECK(v.out.find("valid (0 modules, 0 tasks, world youbot)") != std::string::npos);
+  CHECK(v.out.find("valid world (youbot)") != std::string::npos);
   const auto run = run_lida("run config/worlds/youbot.yaml --ticks 10");
   CHECK(run.exit_code == 0);
   const auto fault = run_lida(
