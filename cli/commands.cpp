@@ -49,22 +49,6 @@ std::vector<Override> overrides_from(const RunOptions& o) {
   return out;
 }
 
-// --log LEVEL sets the default; --log lida.<module>=LEVEL one logger.
-void apply_log_options(const std::vector<std::string>& logs, LogLevels& levels) {
-  for (const auto& l : logs) {
-    const auto eq = l.find('=');
-    spdlog::level::level_enum lvl{};
-    const std::string name = eq == std::string::npos ? std::string() : l.substr(0, eq);
-    const std::string value = eq == std::string::npos ? l : l.substr(eq + 1);
-    if (!parse_level(value, lvl))
-      throw ConfigError("--log " + l + ": unknown level '" + value + "' (expected one of " + level_names() + ")");
-    if (name.empty())
-      levels.default_level = lvl;
-    else
-      levels.per_logger[name] = lvl;
-  }
-}
-
 Registry make_registry() {
   Registry reg;
   register_builtins(reg);
@@ -75,7 +59,7 @@ Registry make_registry() {
 int cmd_run(const RunOptions& o, std::istream& in, std::ostream& out, std::ostream& err) {
   Registry reg = make_registry();
   AgentConfig cfg = load_agent_config(o.agent, overrides_from(o), reg);
-  apply_log_options(o.logs, cfg.logging.levels);
+  parse_log_options(o.logs).apply_to(cfg.logging.levels);
   if (o.print_config) {
     YAML::Emitter e;
     e << cfg.to_yaml();
@@ -202,7 +186,7 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
   run->add_option("--ticks", ro.ticks, "number of ticks (default: the file's ticks.count)")->check(integer_in(0));
   run->add_option("--seed", ro.seed, "seed (overrides the file's seed)")->check(integer_in(0));
   run->add_option("--set", ro.sets, "override a parameter: key.path=value (repeatable)");
-  run->add_option("--log", ro.logs, "log level, or lida.<module>=LEVEL (repeatable)");
+  run->add_option("--log", ro.logs, "log level, or lida.<module>=LEVEL (repeatable)")->check(log_option());
   run->add_option("--trace", ro.trace, "write events as JSON lines to this file");
   run->add_flag("--step", ro.step, "step through cognitive cycles interactively (stdin)");
   run->add_flag("--print-config", ro.print_config, "print the effective configuration and exit");

@@ -58,6 +58,10 @@ void add_experiment_commands(CLI::App& app, CommandSet& set) {
   sub->add_flag("--resume", o->resume,
                 "continue the interrupted run in --out (the same files and options; --threads may differ): only the "
                 "units it did not finish run, and the files end as those of an uninterrupted run");
+  sub->add_option("--log", o->logs,
+                  "log level of every unit's agent, or lida.<module>=LEVEL one logger's (repeatable); "
+                  "changes no output file")
+      ->check(log_option());
   sub->add_flag("--strict", o->strict,
                 "exit 3 when a check of the protocol failed (the summary's passed is false or a check is a fail)");
   sub->add_option("--progress", o->progress, "progress on stderr: auto (a bar on a terminal), bar, lines, none")

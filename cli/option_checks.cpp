@@ -5,6 +5,7 @@
 #include <string>
 
 #include <lida/format.hpp>
+#include <lida/logging.hpp>
 
 namespace lida::cli {
 
@@ -34,6 +35,16 @@ CLI::Validator finite_number_from(double lo) {
         return std::string();
       },
       "NUMBER >= " + format_number(lo));
+}
+
+CLI::Validator log_option() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        LogOptions ignored;
+        const std::string why = add_log_option(ignored, text);
+        return why.empty() ? why : text + ": " + why;
+      },
+      "LEVEL or lida.<module>=LEVEL");
 }
 
 CLI::Validator non_empty_path() {

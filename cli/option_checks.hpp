@@ -17,6 +17,9 @@ CLI::Validator integer_in(std::int64_t lo, std::int64_t hi = std::numeric_limits
 // A finite number (no nan, no inf) of at least `lo`.
 CLI::Validator finite_number_from(double lo);
 
+// A --log value: LEVEL, or LOGGER=LEVEL (lida/logging.hpp).
+CLI::Validator log_option();
+
 // A non-empty path.
 CLI::Validator non_empty_path();
 

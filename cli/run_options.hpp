@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <lida/experiment/progress.hpp>
+#include <lida/logging.hpp>
 #include <lida/registry.hpp>
 
 namespace lida::cli {
@@ -26,6 +27,7 @@ struct RunOptions {
   bool no_plots = false;
   bool resume = false;
   std::string progress = "auto";
+  std::vector<std::string> logs;  // --log, as typed
 };
 
 // The value of --progress (auto, bar, lines, none; the option checks the spelling): auto is a
@@ -46,6 +48,7 @@ void fill_request(Request& req, const RunOptions& o, const std::atomic<bool>* st
   req.resume = o.resume;
   req.progress = progress_mode(o.progress, err);
   req.stop = stop;
+  req.logs = parse_log_options(o.logs);
 }
 
 // The built-in types and the plugins of LIDA_PLUGIN_PATH.

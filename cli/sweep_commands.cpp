@@ -48,6 +48,10 @@ void add_sweep_commands(CLI::App& app, CommandSet& set) {
   sub->add_flag("--resume", o->resume,
                 "continue the interrupted sweep in --out (the same files and options): finished points are kept, "
                 "the interrupted one resumes, and the files end as those of an uninterrupted sweep");
+  sub->add_option("--log", o->logs,
+                  "log level of every unit's agent, or lida.<module>=LEVEL one logger's (repeatable); "
+                  "changes no output file")
+      ->check(log_option());
   sub->add_option("--progress", o->progress, "progress on stderr: auto (a bar on a terminal), bar, lines, none")
       ->check(CLI::IsMember({"auto", "bar", "lines", "none"}));
   set.add(sub, [o](std::istream&, std::ostream& out, std::ostream& err) { return run_sweep_command(*o, out, err); });

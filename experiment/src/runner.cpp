@@ -194,6 +194,7 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
       const UnitSeeds seeds = unit_seeds(spec.seed, g);
       AgentConfig cfg = conditions[slot.condition].agent;
       cfg.seed = seeds.agent_seed;
+      req.logs.apply_to(cfg.logging.levels);
       Agent agent(cfg, registry, sink);
       std::unique_ptr<Protocol> unit_protocol = configured_protocol(spec);
       UnitRunnerImpl runner(agent, seeds.protocol_rng, spec.seed, slot.condition, conditions[slot.condition].label, slot,

@@ -251,6 +251,7 @@ SweepPlan validate_sweep(const SweepRequest& req, Registry& registry) {
     er.progress = req.progress;
     er.stop = req.stop;
     er.log_sink = req.log_sink;
+    er.logs = req.logs;
     er.python = req.python;
     er.plot_dirs = req.plot_dirs;
 

@@ -2,6 +2,8 @@
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 
+#include "lida/error.hpp"
+
 namespace lida {
 
 const std::string& Logger::name() const {
@@ -28,6 +30,33 @@ bool parse_level(const std::string& text, spdlog::level::level_enum& out) {
 }
 
 const char* level_names() { return "trace, debug, info, warn, error, critical, off"; }
+
+void LogOptions::apply_to(LogLevels& levels) const {
+  if (default_level) levels.default_level = *default_level;
+  for (const auto& [name, lvl] : per_logger) levels.per_logger[name] = lvl;
+}
+
+std::string add_log_option(LogOptions& options, const std::string& text) {
+  const auto eq = text.find('=');
+  const std::string name = eq == std::string::npos ? std::string() : text.substr(0, eq);
+  const std::string value = eq == std::string::npos ? text : text.substr(eq + 1);
+  spdlog::level::level_enum lvl{};
+  if (!parse_level(value, lvl)) return "unknown level '" + value + "' (expected one of " + level_names() + ")";
+  if (eq != std::string::npos && name.empty()) return "no logger name before '=' (lida.<module>=LEVEL)";
+  if (name.empty())
+    options.default_level = lvl;
+  else
+    options.per_logger[name] = lvl;
+  return std::string();
+}
+
+LogOptions parse_log_options(const std::vector<std::string>& texts) {
+  LogOptions options;
+  for (const auto& t : texts)
+    if (const std::string why = add_log_option(options, t); !why.empty())
+      throw ConfigError({Diagnostic{"--log " + t, 0, 0, "", why}});
+  return options;
+}
 
 LogHub::LogHub(const Clock* clock, spdlog::sink_ptr sink) : clock_(clock), sink_(std::move(sink)) {
   if (!sink_) sink_ = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();

@@ -134,7 +134,8 @@ TEST_CASE("log lines carry the logger name, the tick and the cycle, levels are p
   CHECK_THAT(all.err, Contains("[debug] [lida.senses] [tick 5 cycle 0] sampled 2 channels"));
   auto bad = run_lida("run config/agents/plugin_demo.yaml --log lida.pilot=loud");
   CHECK(bad.exit_code == 2);
-  CHECK_THAT(bad.err, Contains("--log lida.pilot=loud: unknown level 'loud'"));
+  CHECK_THAT(bad.err, StartsWith("--log: lida.pilot=loud: unknown level 'loud' (expected one of trace, debug, info, warn, "
+                                 "error, critical, off)\n"));
 }
 
 TEST_CASE("the same seed gives a byte-identical trace, another seed does not", "[cli][determinism]") {

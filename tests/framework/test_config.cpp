@@ -221,3 +221,21 @@ TEST_CASE("parameter values print with 12 significant digits, lists too", "[conf
                                .build();
   CHECK(m.find_param("xyz")->default_text() == "[0.22, 0, 0.025]");
 }
+
+TEST_CASE("the values of --log lay levels over an agent's own: a default, per logger, the later one winning", "[config][logging]") {
+  lida::LogLevels levels;
+  levels.per_logger["lida.pam"] = spdlog::level::warn;
+  lida::parse_log_options({"debug", "lida.sms=trace", "lida.sms=error"}).apply_to(levels);
+  CHECK(levels.default_level == spdlog::level::debug);
+  CHECK(levels.level_for("lida.sms") == spdlog::level::err);
+  CHECK(levels.level_for("lida.pam") == spdlog::level::warn);
+  CHECK(lida::parse_log_options({}).empty());
+  try {
+    lida::parse_log_options({"info", "lida.sms=loud"});
+    FAIL("no error");
+  } catch (const ConfigError& e) {
+    REQUIRE(e.diagnostics().size() == 1);
+    CHECK(e.diagnostics()[0].format() ==
+          "--log lida.sms=loud: unknown level 'loud' (expected one of trace, debug, info, warn, error, critical, off)");
+  }
+}

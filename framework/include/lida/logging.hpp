@@ -3,8 +3,10 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <spdlog/spdlog.h>
 
@@ -59,6 +61,25 @@ struct LogLevels {
 // Parses "debug", "info", ...; returns false for an unknown name.
 bool parse_level(const std::string& text, spdlog::level::level_enum& out);
 const char* level_names();
+
+// The levels the command line asks for (`--log LEVEL`, `--log lida.<module>=LEVEL`), laid over
+// an agent's own once its configuration is built: they change no configuration file, only what
+// the agent's loggers print.
+struct LogOptions {
+  std::optional<spdlog::level::level_enum> default_level;
+  std::map<std::string, spdlog::level::level_enum> per_logger;
+  bool empty() const { return !default_level && per_logger.empty(); }
+  void apply_to(LogLevels& levels) const;
+};
+
+// Reads one `--log` value into `options`: "debug" the default level, "lida.pam=trace" one
+// logger's; a later value wins. Returns "" or what is wrong: "unknown level 'loud' (expected
+// one of trace, …)".
+std::string add_log_option(LogOptions& options, const std::string& text);
+
+// Every `--log` value in order. Throws ConfigError naming the value:
+// "--log lida.pam=loud: unknown level 'loud' (expected one of …)".
+LogOptions parse_log_options(const std::vector<std::string>& texts);
 
 // Owns the sinks of one agent's loggers (stderr by default).
 class LogHub {

@@ -16,6 +16,7 @@
 #include <spdlog/common.h>
 
 #include "lida/events.hpp"
+#include "lida/logging.hpp"
 #include "lida/experiment/progress.hpp"
 #include "lida/registry.hpp"
 
@@ -41,6 +42,9 @@ struct ExperimentRequest {
   const std::atomic<bool>* stop = nullptr;
   // Where the agents' logs go (nullptr: stderr).
   spdlog::sink_ptr log_sink;
+  // --log: levels laid over every unit's agent once its configuration is built; they change
+  // what the agents print, not effective_config.yaml or any result.
+  LogOptions logs;
   // The Python interpreter for plot scripts (empty: $LIDA_PYTHON, else /usr/bin/python3).
   std::string python;
   // Directories searched for plot scripts before the built-in ones (see plot_script_dirs()).

@@ -17,6 +17,7 @@
 #include <spdlog/common.h>
 
 #include "lida/events.hpp"
+#include "lida/logging.hpp"
 #include "lida/experiment/progress.hpp"
 #include "lida/experiment/runner.hpp"
 #include "lida/experiment/summary_path.hpp"
@@ -38,6 +39,7 @@ struct SweepRequest {
   ProgressMode progress = ProgressMode::kLines;
   const std::atomic<bool>* stop = nullptr;  // set to stop (SIGINT); nullptr: never
   spdlog::sink_ptr log_sink;                // the agents' logs (nullptr: stderr)
+  LogOptions logs;                          // --log, for every point (ExperimentRequest::logs)
   std::string python;                       // as ExperimentRequest::python
   std::vector<std::string> plot_dirs;       // as ExperimentRequest::plot_dirs
 };
