@@ -4,6 +4,7 @@
 #include "experiment_commands.hpp"
 #include "sweep_commands.hpp"
 #include "validate_commands.hpp"
+#include "new_plugin_command.hpp"
 #include "bench_paper.hpp"
 #include "option_checks.hpp"
 
@@ -245,6 +246,7 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
     return 2;
   }
   add_validate_commands(app, commands);
+  add_new_plugin_command(app, commands);
   add_world_commands(app, commands, world_types);
   add_experiment_commands(app, commands);
   add_sweep_commands(app, commands);
