@@ -194,6 +194,10 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
   run->add_option("--real-time", ro.real_time, "pace ticks to wall time: factor × ticks.duration_s per tick (0 = off)")
       ->check(finite_number_from(0.0));
 
+  CommandSet commands;
+  add_validate_commands(app, commands);
+  add_new_plugin_command(app, commands);
+
   std::vector<std::string> lplugins;
   std::string lkind;
   bool lmarkdown = false;
@@ -220,7 +224,6 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
   bpaper_cmd->add_option("--set", bpaper.sets, "override a parameter, as for `lida experiment` (repeatable)");
   bpaper_cmd->add_option("--seed", bpaper.seed, "seed (overrides the experiment's)")->check(integer_in(0));
 
-  CommandSet commands;
   commands.add(run, [&](std::istream& i, std::ostream& o, std::ostream& e) { return cmd_run(ro, i, o, e); });
   commands.add(list, [&](std::istream&, std::ostream& o, std::ostream&) { return cmd_list(lplugins, lkind, lmarkdown, o); });
   commands.add(btick, [&](std::istream&, std::ostream& o, std::ostream&) {
@@ -245,8 +248,6 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
     for (const auto& d : e.diagnostics()) err << "  " << d.format() << "\n";
     return 2;
   }
-  add_validate_commands(app, commands);
-  add_new_plugin_command(app, commands);
   add_world_commands(app, commands, world_types);
   add_experiment_commands(app, commands);
   add_sweep_commands(app, commands);
