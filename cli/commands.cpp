@@ -3,6 +3,8 @@
 #include "world_commands.hpp"
 #include "experiment_commands.hpp"
 #include "sweep_commands.hpp"
+#include "validate_commands.hpp"
+#include "new_plugin_command.hpp"
 #include "bench_paper.hpp"
 #include "option_checks.hpp"
 
@@ -55,22 +57,6 @@ std::vector<Override> overrides_from(const RunOptions& o) {
   return out;
 }
 
-// --log LEVEL sets the default; --log lida.<module>=LEVEL one logger.
-void apply_log_options(const std::vector<std::string>& logs, LogLevels& levels) {
-  for (const auto& l : logs) {
-    const auto eq = l.find('=');
-    spdlog::level::level_enum lvl{};
-    const std::string name = eq == std::string::npos ? std::string() : l.substr(0, eq);
-    const std::string value = eq == std::string::npos ? l : l.substr(eq + 1);
-    if (!parse_level(value, lvl))
-      throw ConfigError("--log " + l + ": unknown level '" + value + "' (expected one of " + level_names() + ")");
-    if (name.empty())
-      levels.default_level = lvl;
-    else
-      levels.per_logger[name] = lvl;
-  }
-}
-
 // Whether the trace goes to standard output: `--trace -`, or a path naming the file that
 // standard output is (/dev/stdout, /proc/self/fd/1), which is then written through `out` too,
 // so that the two never overwrite each other.
@@ -91,7 +77,7 @@ Registry make_registry() {
 int cmd_run(const RunOptions& o, std::istream& in, std::ostream& out, std::ostream& err) {
   Registry reg = make_registry();
   AgentConfig cfg = load_agent_config(o.agent, overrides_from(o), reg);
-  apply_log_options(o.logs, cfg.logging.levels);
+  parse_log_options(o.logs).apply_to(cfg.logging.levels);
   if (o.print_config) {
     YAML::Emitter e;
     e << cfg.to_yaml();
@@ -132,18 +118,6 @@ int cmd_run(const RunOptions& o, std::istream& in, std::ostream& out, std::ostre
       << (quit ? " (quit)" : "") << (g_interrupted ? " (interrupted)" : "") << "\n";
   if (!g_interrupted) return 0;
   return g_signal == SIGTERM ? 143 : 130;
-}
-
-int cmd_validate(const std::string& file, const std::vector<std::string>& sets, std::ostream& out) {
-  Registry reg = make_registry();
-  std::vector<Override> ovs;
-  for (const auto& s : sets) ovs.push_back(parse_override(s));
-  AgentConfig cfg = load_agent_config(file, ovs, reg);
-  auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(std::cerr, true);
-  Agent agent(cfg, reg, sink);  // module-level checks happen when the modules are configured
-  out << file << ": valid (" << cfg.modules.size() << " modules, " << cfg.tasks.size() << " tasks"
-      << (cfg.world.present ? ", world " + cfg.world.type : std::string()) << ")\n";
-  return 0;
 }
 
 void print_manifest(const RegisteredType& t, bool markdown, std::ostream& out) {
@@ -236,18 +210,16 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
   run->add_option("--ticks", ro.ticks, "number of ticks (default: the file's ticks.count)")->check(integer_in(0));
   run->add_option("--seed", ro.seed, "seed (overrides the file's seed)")->check(integer_in(0));
   run->add_option("--set", ro.sets, "override a parameter: key.path=value (repeatable)");
-  run->add_option("--log", ro.logs, "log level, or lida.<module>=LEVEL (repeatable)");
+  run->add_option("--log", ro.logs, "log level, or lida.<module>=LEVEL (repeatable)")->check(log_option());
   run->add_option("--trace", ro.trace, "write events as JSON lines to this file (- for standard output)");
   run->add_flag("--step", ro.step, "step through cognitive cycles interactively (stdin)");
   run->add_flag("--print-config", ro.print_config, "print the effective configuration and exit");
   run->add_option("--real-time", ro.real_time, "pace ticks to wall time: factor × ticks.duration_s per tick (0 = off)")
       ->check(finite_number_from(0.0));
 
-  std::string vfile;
-  std::vector<std::string> vsets;
-  auto* validate = app.add_subcommand("validate", "Check an agent file; exit 0 when valid, 2 with all errors");
-  validate->add_option("file", vfile, "agent file (YAML)")->required();
-  validate->add_option("--set", vsets, "override a parameter before validating (repeatable)");
+  CommandSet commands;
+  add_validate_commands(app, commands);
+  add_new_plugin_command(app, commands);
 
   std::vector<std::string> lplugins;
   std::string lkind;
@@ -275,9 +247,7 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
   bpaper_cmd->add_option("--set", bpaper.sets, "override a parameter, as for `lida experiment` (repeatable)");
   bpaper_cmd->add_option("--seed", bpaper.seed, "seed (overrides the experiment's)")->check(integer_in(0));
 
-  CommandSet commands;
   commands.add(run, [&](std::istream& i, std::ostream& o, std::ostream& e) { return cmd_run(ro, i, o, e); });
-  commands.add(validate, [&](std::istream&, std::ostream& o, std::ostream&) { return cmd_validate(vfile, vsets, o); });
   commands.add(list, [&](std::istream&, std::ostream& o, std::ostream&) { return cmd_list(lplugins, lkind, lmarkdown, o); });
   commands.add(btick, [&](std::istream&, std::ostream& o, std::ostream&) {
     const TickBenchResult r = bench_tick(btasks, bticks);
