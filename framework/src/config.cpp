@@ -430,7 +430,9 @@ namespace {
 // `top` is the file's top-level map: reading a key marks it as known.
 
 void read_identity(Ctx& ctx, MapReader& top, AgentConfig& cfg) {
-  if (auto n = top.get("name")) read_string(ctx, n, "name", cfg.name);
+  if (auto n = top.get("name"); n.IsDefined() && read_string(ctx, n, "name", cfg.name) &&
+                                cfg.name.find_first_not_of(" \t") == std::string::npos)
+    ctx.error(n, "name", "expected a non-empty name, got \"" + cfg.name + "\"");
   if (auto n = top.get("description")) read_string(ctx, n, "description", cfg.description);
   if (auto n = top.get("seed")) {
     std::int64_t s = 0;
@@ -523,6 +525,7 @@ void read_world(Ctx& ctx, MapReader& top, AgentConfig& cfg, const Registry& regi
 void read_modules(Ctx& ctx, MapReader& top, AgentConfig& cfg, const Registry& registry,
                   std::map<std::string, std::size_t>& module_index, std::vector<YAML::Node>& connection_nodes) {
   if (auto n = top.get("modules")) {
+    if (n.IsMap() && n.size() == 0) return;  // `modules: {}`: an agent that says it has none
     if (!n.IsSequence()) {
       ctx.error(n, "modules", "expected a list of modules, got " + describe_node(n));
     } else {
@@ -705,7 +708,8 @@ AgentConfig parse_root(YAML::Node root, const std::string& file, const std::vect
   cfg.file = file;
   cfg.base_dir = fs::path(file).parent_path().string();
   if (cfg.base_dir.empty()) cfg.base_dir = ".";
-  if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsDefined() || root.IsNull())
+    throw ConfigError({Diagnostic{file, 0, 0, "", "empty agent file: expected a map with at least 'name' and 'modules'"}});
   Ctx ctx{file, diag, {}};
   if (root.IsMap()) ctx.overridden = apply_overrides(root, overrides, diag);
 
@@ -722,6 +726,11 @@ AgentConfig parse_root(YAML::Node root, const std::string& file, const std::vect
   read_modules(ctx, top, cfg, registry, module_index, connection_nodes);
   read_connections(ctx, cfg, module_index, connection_nodes);
   read_tasks(ctx, top, cfg, registry, module_index);
+  // An agent of nothing is almost always a file that is not an agent file; `modules: {}` (or
+  // `[]`) says that none is meant.
+  const YAML::Node& given = root;
+  if (!given["modules"].IsDefined() && (!given["world"].IsDefined() || given["world"].IsNull()))
+    ctx.error(root, "", "the agent has no modules and no world (write `modules: {}` for an agent of none)");
   top.finish();
   diag.throw_if_any();
   return cfg;

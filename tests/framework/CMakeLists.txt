@@ -27,6 +27,7 @@ add_executable(lida_framework_tests
   test_fields.cpp
   test_extensions.cpp
   test_inputs.cpp
+  test_agent_inputs.cpp
   support.cpp)
 target_link_libraries(lida_framework_tests PRIVATE lida_cli_lib lida_catch_main)
 target_compile_definitions(lida_framework_tests PRIVATE

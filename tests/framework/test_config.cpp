@@ -160,7 +160,7 @@ TEST_CASE("invalid YAML is reported with its position", "[config]") {
 }
 
 TEST_CASE("an unknown top-level key lists the known ones when nothing is close", "[config]") {
-  auto ds = errors_of("zzzzzz: 1\n");
+  auto ds = errors_of("zzzzzz: 1\nmodules: []\n");
   REQUIRE(ds.size() == 1);
   CHECK_THAT(ds[0].format(), Contains("agent.yaml:1:1: zzzzzz: unknown key 'zzzzzz'; expected one of: name description seed"));
 }
