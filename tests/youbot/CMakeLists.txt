@@ -35,7 +35,8 @@ if(TARGET lida_mod_youbot_world AND TARGET lida)
   add_executable(lida_youbot_world_tests
     test_world_adapter.cpp
     test_world_grasped_start.cpp
-    test_world_probe_command.cpp)
+    test_world_probe_command.cpp
+    test_world_inputs.cpp)
   target_link_libraries(lida_youbot_world_tests PRIVATE
     lida_builtins lida_mod_youbot_world nlohmann_json::nlohmann_json lida_catch_main)
   target_compile_definitions(lida_youbot_world_tests PRIVATE

@@ -1,5 +1,6 @@
 #include "lida/youbot/arm_model.hpp"
 
+#include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Dense>
@@ -7,8 +8,10 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace lida::youbot {
 namespace {
@@ -41,6 +44,62 @@ Eigen::Isometry3d joint_motion(const JointSpec& joint, double q) {
   throw std::runtime_error(source + ": " + what);
 }
 
+// urdfdom reports what it cannot read through console_bridge, which prints to stderr and lets
+// the parse go on without the element. The errors of a parse are collected here instead (per
+// thread: worlds are built on several) and become the parse's error; warnings are dropped.
+thread_local std::vector<std::string>* t_urdf_errors = nullptr;
+
+class CollectUrdfErrors : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && t_urdf_errors != nullptr) t_urdf_errors->push_back(text);
+  }
+};
+
+urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::string& source) {
+  static CollectUrdfErrors handler;
+  static std::once_flag installed;
+  std::call_once(installed, [] { console_bridge::useOutputHandler(&handler); });
+  std::vector<std::string> errors;
+  t_urdf_errors = &errors;
+  urdf::ModelInterfaceSharedPtr model;
+  try {
+    model = urdf::parseURDF(xml);
+  } catch (...) {
+    t_urdf_errors = nullptr;
+    throw;
+  }
+  t_urdf_errors = nullptr;
+  if (!errors.empty()) {
+    std::string text;
+    for (const std::string& e : errors) text += (text.empty() ? "" : "; ") + e;
+    fail(source, "not a valid URDF document: " + text);
+  }
+  if (!model) fail(source, "not a valid URDF document");
+  return model;
+}
+
+std::string number_text(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+// urdfdom reads any number: a negative or NaN mass or inertia would reach the dynamics.
+void check_inertial(const std::string& source, const std::string& link, const urdf::Inertial& in) {
+  const auto check = [&](const char* what, double v) {
+    if (!(std::isfinite(v) && v >= 0.0))
+      fail(source, "link '" + link + "': " + what + " must be a finite number >= 0, got " + number_text(v));
+  };
+  check("mass", in.mass);
+  check("inertia ixx", in.ixx);
+  check("inertia iyy", in.iyy);
+  check("inertia izz", in.izz);
+  for (const auto& [what, v] : {std::pair<const char*, double>{"inertia ixy", in.ixy}, {"inertia ixz", in.ixz},
+                                {"inertia iyz", in.iyz}})
+    if (!std::isfinite(v)) fail(source, "link '" + link + "': " + what + " must be a finite number, got " + number_text(v));
+}
+
 }  // namespace
 
 ArmModel ArmModel::from_urdf_file(const std::string& path) {
@@ -52,8 +111,7 @@ ArmModel ArmModel::from_urdf_file(const std::string& path) {
 }
 
 ArmModel ArmModel::from_urdf_string(const std::string& xml, const std::string& source_name) {
-  const urdf::ModelInterfaceSharedPtr urdf_model = urdf::parseURDF(xml);
-  if (!urdf_model) fail(source_name, "not a valid URDF document");
+  const urdf::ModelInterfaceSharedPtr urdf_model = parse_urdf(xml, source_name);
   const urdf::LinkConstSharedPtr root = urdf_model->getRoot();
   if (!root) fail(source_name, "URDF has no root link");
 
@@ -75,6 +133,7 @@ ArmModel ArmModel::from_urdf_string(const std::string& xml, const std::string& s
     LinkSpec link;
     link.name = ulink.name;
     if (ulink.inertial) {
+      check_inertial(source_name, ulink.name, *ulink.inertial);
       link.mass = ulink.inertial->mass;
       link.inertial_origin = to_eigen(ulink.inertial->origin);
       const urdf::Inertial& in = *ulink.inertial;
