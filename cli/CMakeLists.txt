@@ -16,7 +16,7 @@ add_library(lida_builtins STATIC ${builtins_src})
 target_link_libraries(lida_builtins PUBLIC lida::framework ${libs})
 
 add_library(lida_cli_lib STATIC commands.cpp bench_tick.cpp bench_paper.cpp world_commands.cpp experiment_commands.cpp sweep_commands.cpp run_options.cpp
-            option_checks.cpp)
+            option_checks.cpp plugin_path.cpp)
 target_include_directories(lida_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lida_cli_lib PUBLIC lida_builtins lida::experiment CLI11::CLI11)
 lida_target_defaults(lida_cli_lib)

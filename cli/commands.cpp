@@ -5,6 +5,7 @@
 #include "sweep_commands.hpp"
 #include "bench_paper.hpp"
 #include "option_checks.hpp"
+#include "plugin_path.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -67,7 +68,7 @@ void apply_log_options(const std::vector<std::string>& logs, LogLevels& levels) 
 Registry make_registry() {
   Registry reg;
   register_builtins(reg);
-  load_plugin_path(reg);
+  load_path_plugins(reg);
   return reg;
 }
 
@@ -272,7 +273,7 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
   Registry world_types;
   try {
     register_builtins(world_types);
-    if (!args.empty() && args.front() == "world") load_plugin_path(world_types);
+    if (!args.empty() && args.front() == "world") load_path_plugins(world_types);
   } catch (const ConfigError& e) {
     err << "lida: configuration error" << (e.diagnostics().size() > 1 ? "s" : "") << ":\n";
     for (const auto& d : e.diagnostics()) err << "  " << d.format() << "\n";

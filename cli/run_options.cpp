@@ -1,4 +1,5 @@
 #include "run_options.hpp"
+#include "plugin_path.hpp"
 
 #include <unistd.h>
 
@@ -26,7 +27,7 @@ ProgressMode progress_mode(const std::string& choice, std::ostream& err) {
 Registry command_registry() {
   Registry registry;
   register_builtins(registry);
-  load_plugin_path(registry);
+  load_path_plugins(registry);
   return registry;
 }
 

@@ -261,11 +261,23 @@ std::vector<std::string> names_of_kind(const Registry& reg, TypeKind k) {
   return out;
 }
 
+// When a plugin of the file failed to load, the types no library provides may be its own: they
+// are named once, in a note on the plugin's error, not as an error each.
+struct FailedPlugins {
+  std::size_t first_error = 0;  // index in the diagnostics
+  bool any = false;
+  std::vector<std::string> unknown;  // "type (key path)"
+};
+
 void unknown_type(const Ctx& ctx, const YAML::Node& n, const std::string& path, const std::string& type,
-                  const Registry& reg, TypeKind k) {
+                  const Registry& reg, TypeKind k, FailedPlugins& failed) {
   const RegisteredType* other = reg.find(type);
   if (other != nullptr) {
     ctx.error(n, path, "'" + type + "' is a " + kind_word(other->manifest.kind) + " type, not a " + kind_word(k) + " type");
+    return;
+  }
+  if (failed.any) {
+    failed.unknown.push_back(type + " (" + path + ")");
     return;
   }
   std::string msg = std::string("unknown ") + kind_word(k) + " type '" + type + "'";
@@ -481,7 +493,7 @@ void read_logging(Ctx& ctx, MapReader& top, AgentConfig& cfg) {
 }
 
 // Plugins first: they add the types the rest of the file may name.
-void read_plugins(Ctx& ctx, MapReader& top, AgentConfig& cfg, Registry& registry) {
+void read_plugins(Ctx& ctx, MapReader& top, AgentConfig& cfg, Registry& registry, FailedPlugins& failed) {
   if (auto n = top.get("plugins")) {
     if (!n.IsSequence()) {
       ctx.error(n, "plugins", "expected a list of plugin names or paths, got " + describe_node(n));
@@ -495,6 +507,7 @@ void read_plugins(Ctx& ctx, MapReader& top, AgentConfig& cfg, Registry& registry
           load_plugin(registry, resolved);
           cfg.plugins.push_back(resolved);
         } catch (const ConfigError& e) {
+          if (!failed.any) failed = FailedPlugins{ctx.diag.size(), true, {}};
           ctx.error(n[i], p, e.what());
         }
       }
@@ -502,14 +515,14 @@ void read_plugins(Ctx& ctx, MapReader& top, AgentConfig& cfg, Registry& registry
   }
 }
 
-void read_world(Ctx& ctx, MapReader& top, AgentConfig& cfg, const Registry& registry) {
+void read_world(Ctx& ctx, MapReader& top, AgentConfig& cfg, const Registry& registry, FailedPlugins& failed) {
   if (auto n = top.get("world"); n.IsDefined() && !n.IsNull()) {
     MapReader r(ctx, n, "world", false);
     cfg.world.mark = ctx.mark(n, "world");
     if (auto t = r.get("type", true); t.IsDefined() && read_string(ctx, t, "world.type", cfg.world.type)) {
       const RegisteredType* rt = registry.find(cfg.world.type);
       if (rt == nullptr || rt->manifest.kind != TypeKind::World) {
-        unknown_type(ctx, t, "world.type", cfg.world.type, registry, TypeKind::World);
+        unknown_type(ctx, t, "world.type", cfg.world.type, registry, TypeKind::World, failed);
       } else {
         cfg.world.registered = rt;
         cfg.world.present = true;
@@ -522,7 +535,7 @@ void read_world(Ctx& ctx, MapReader& top, AgentConfig& cfg, const Registry& regi
 
 // The modules and, by index, each one's `connections` node (read once every name is known);
 // `module_index` maps a module's name to its index.
-void read_modules(Ctx& ctx, MapReader& top, AgentConfig& cfg, const Registry& registry,
+void read_modules(Ctx& ctx, MapReader& top, AgentConfig& cfg, const Registry& registry, FailedPlugins& failed,
                   std::map<std::string, std::size_t>& module_index, std::vector<YAML::Node>& connection_nodes) {
   if (auto n = top.get("modules")) {
     if (n.IsMap() && n.size() == 0) return;  // `modules: {}`: an agent that says it has none
@@ -548,7 +561,7 @@ void read_modules(Ctx& ctx, MapReader& top, AgentConfig& cfg, const Registry& re
         if (type_node.IsDefined() && read_string(ctx, type_node, p + ".type", m.type)) {
           const RegisteredType* rt = registry.find(m.type);
           if (rt == nullptr || rt->manifest.kind != TypeKind::Module)
-            unknown_type(ctx, type_node, p + ".type", m.type, registry, TypeKind::Module);
+            unknown_type(ctx, type_node, p + ".type", m.type, registry, TypeKind::Module, failed);
           else
             m.registered = rt;
         }
@@ -644,7 +657,7 @@ void read_connections(Ctx& ctx, AgentConfig& cfg, const std::map<std::string, st
   }
 }
 
-void read_tasks(Ctx& ctx, MapReader& top, AgentConfig& cfg, const Registry& registry,
+void read_tasks(Ctx& ctx, MapReader& top, AgentConfig& cfg, const Registry& registry, FailedPlugins& failed,
                 const std::map<std::string, std::size_t>& module_index) {
   if (auto n = top.get("tasks")) {
     if (!n.IsSequence()) {
@@ -661,7 +674,7 @@ void read_tasks(Ctx& ctx, MapReader& top, AgentConfig& cfg, const Registry& regi
         if (type_node.IsDefined() && read_string(ctx, type_node, p + ".type", t.type)) {
           const RegisteredType* rt = registry.find(t.type);
           if (rt == nullptr || rt->manifest.kind != TypeKind::Task)
-            unknown_type(ctx, type_node, p + ".type", t.type, registry, TypeKind::Task);
+            unknown_type(ctx, type_node, p + ".type", t.type, registry, TypeKind::Task, failed);
           else
             t.registered = rt;
         }
@@ -719,19 +732,27 @@ AgentConfig parse_root(YAML::Node root, const std::string& file, const std::vect
   read_identity(ctx, top, cfg);
   read_ticks(ctx, top, cfg);
   read_logging(ctx, top, cfg);
-  read_plugins(ctx, top, cfg, registry);
-  read_world(ctx, top, cfg, registry);
+  FailedPlugins failed;
+  read_plugins(ctx, top, cfg, registry, failed);
+  read_world(ctx, top, cfg, registry, failed);
   std::map<std::string, std::size_t> module_index;
   std::vector<YAML::Node> connection_nodes;
-  read_modules(ctx, top, cfg, registry, module_index, connection_nodes);
+  read_modules(ctx, top, cfg, registry, failed, module_index, connection_nodes);
   read_connections(ctx, cfg, module_index, connection_nodes);
-  read_tasks(ctx, top, cfg, registry, module_index);
+  read_tasks(ctx, top, cfg, registry, failed, module_index);
   // An agent of nothing is almost always a file that is not an agent file; `modules: {}` (or
   // `[]`) says that none is meant.
   const YAML::Node& given = root;
   if (!given["modules"].IsDefined() && (!given["world"].IsDefined() || given["world"].IsNull()))
     ctx.error(root, "", "the agent has no modules and no world (write `modules: {}` for an agent of none)");
   top.finish();
+  if (!failed.unknown.empty()) {
+    std::vector<Diagnostic> items = diag.items();
+    std::string note = "\n    not checked, as a plugin that failed to load may provide them:";
+    for (std::size_t i = 0; i < failed.unknown.size(); ++i) note += (i ? ", " : " ") + failed.unknown[i];
+    items[failed.first_error].message += note;
+    throw ConfigError(std::move(items));
+  }
   diag.throw_if_any();
   return cfg;
 }

@@ -63,7 +63,7 @@ std::string resolve_plugin(const std::string& ref, const std::string& base_dir) 
     if (type == fs::file_type::regular) return true;
     // Something that is there but cannot be a library is named as what it is.
     const bool absent = type == fs::file_type::not_found || type == fs::file_type::none;
-    tried.push_back(p.string() + (absent ? "" : " (" + describe_file_type(type) + ", not a plugin library)"));
+    tried.push_back(p.lexically_normal().string() + (absent ? "" : " (" + describe_file_type(type) + ", not a plugin library)"));
     return false;
   };
   const bool looks_like_path = ref.find('/') != std::string::npos || fs::path(ref).extension() == ".so";
@@ -87,7 +87,8 @@ std::string resolve_plugin(const std::string& ref, const std::string& base_dir) 
   throw PluginError(msg);
 }
 
-std::shared_ptr<PluginLibrary> load_plugin(Registry& registry, const std::string& path) {
+std::shared_ptr<PluginLibrary> load_plugin(Registry& registry, const std::string& given) {
+  const std::string path = fs::path(given).lexically_normal().string();
   if (registry.has_library(path)) return nullptr;
   std::error_code ec;
   const fs::file_type type = fs::status(path, ec).type();
@@ -127,9 +128,10 @@ std::shared_ptr<PluginLibrary> load_plugin(Registry& registry, const std::string
   return lib;
 }
 
-void load_plugin_path(Registry& registry) {
+std::vector<std::string> load_plugin_path(Registry& registry) {
+  std::vector<std::string> skipped;
   const char* env = std::getenv("LIDA_PLUGIN_PATH");
-  if (env == nullptr) return;
+  if (env == nullptr) return skipped;
   const auto dirs = plugin_search_dirs();
   const std::size_t n_env = dirs.size() - (executable_dir().empty() ? 0 : 1);
   for (std::size_t i = 0; i < n_env; ++i) {
@@ -139,8 +141,17 @@ void load_plugin_path(Registry& registry) {
     for (const auto& e : fs::directory_iterator(dirs[i], ec))
       if (e.is_regular_file() && e.path().extension() == ".so") files.push_back(fs::weakly_canonical(e.path()).string());
     std::sort(files.begin(), files.end());
-    for (const auto& f : files) load_plugin(registry, f);
+    // A library that cannot be loaded is skipped: a command that needs it names it in an
+    // agent file's `plugins:` and fails there.
+    for (const auto& f : files) {
+      try {
+        load_plugin(registry, f);
+      } catch (const PluginError& e) {
+        skipped.push_back(e.what());
+      }
+    }
   }
+  return skipped;
 }
 
 }  // namespace lida

@@ -2,6 +2,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <cstdlib>
+#include <filesystem>
 #include <string>
 
 #include "support.hpp"
@@ -53,4 +55,57 @@ TEST_CASE("an agent with neither modules nor a world is an error unless it says 
   const auto map = validate_text("map.yaml", "name: m\nmodules: {a: 1}\n");
   CHECK(map.exit_code == 2);
   CHECK(map.err == "lida: configuration error:\n  " + dir + "/map.yaml:2:10: modules: expected a list of modules, got a map\n");
+}
+
+TEST_CASE("a missing plugin is one error, its path normalised, the types it may provide a note on it", "[plugins][inputs]") {
+  const std::string dir = temp_dir();
+  const auto r = validate_text("uses_missing.yaml",
+                               "name: p\n"
+                               "plugins: [./sub/.././libnope.so]\n"
+                               "world: {type: demo.track}\n"
+                               "modules:\n"
+                               "  - {name: senses, type: demo.senses}\n"
+                               "  - {name: pilot, type: demo.pilot, connections: {senses: senses}}\n"
+                               "  - {name: second, type: demo.pilot}\n"
+                               "  - {name: motor, type: demo.motr}\n"
+                               "tasks:\n"
+                               "  - {type: demo.decide, module: pilot}\n");
+  CHECK(r.exit_code == 2);
+  CHECK(r.err == "lida: configuration error:\n  " + dir +
+                     "/uses_missing.yaml:2:11: plugins[0]: plugin './sub/.././libnope.so' not found; tried:\n"
+                     "    " + dir + "/libnope.so\n"
+                     "    not checked, as a plugin that failed to load may provide them: demo.pilot (modules[1].type), "
+                     "demo.pilot (modules[2].type), demo.motr (modules[3].type), demo.decide (tasks[0].type)\n");
+}
+
+TEST_CASE("a broken library in LIDA_PLUGIN_PATH is skipped with a warning until an agent names it", "[plugins][inputs]") {
+  // One library without the entry point, one that dlopen refuses (an ELF header and nothing more).
+  const std::string dir = temp_dir() + "/broken_plugins";
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(std::string(LIDA_FIXTURE_DIR) + "/liblida_fixture_no_entry.so", dir + "/liblida_fixture_no_entry.so",
+                             std::filesystem::copy_options::overwrite_existing);
+  write_file(dir + "/libtruncated.so", lida::test::read_file(std::string(LIDA_FIXTURE_DIR) + "/liblida_fixture_no_entry.so").substr(0, 200));
+  const std::string warnings =
+      "lida: warning: skipped plugin '" + dir + "/liblida_fixture_no_entry.so': no entry point 'lida_plugin_entry' "
+      "(define it with LIDA_PLUGIN(...) and build the library with lida_add_plugin())\n"
+      "lida: warning: skipped plugin '" + dir + "/libtruncated.so': cannot be loaded as a shared library: " + dir +
+      "/libtruncated.so: cannot read file data\n";
+  ::setenv("LIDA_PLUGIN_PATH", (dir + "/./").c_str(), 1);
+  const auto list = run_lida("list --kind world");
+  const auto run = run_lida("run config/agents/demo.yaml --ticks 2");
+  const std::string agent = temp_dir() + "/names_broken.yaml";
+  write_file(agent, "name: b\nplugins: [lida_fixture_no_entry]\nmodules: {}\n");
+  const auto named = run_lida("validate '" + agent + "'");
+  ::unsetenv("LIDA_PLUGIN_PATH");
+
+  CHECK(list.exit_code == 0);
+  CHECK(list.err == warnings);
+  CHECK(list.out.find("  demo.track  [built-in]") != std::string::npos);
+  CHECK(run.exit_code == 0);
+  CHECK(run.err == warnings);
+  CHECK(run.out == "ran 2 ticks, 1 cognitive cycles\n");
+  CHECK(named.exit_code == 2);
+  CHECK(named.err == warnings + "lida: configuration error:\n  " + agent + ":2:11: plugins[0]: plugin '" + dir +
+                         "/liblida_fixture_no_entry.so': no entry point 'lida_plugin_entry' (define it with LIDA_PLUGIN(...) "
+                         "and build the library with lida_add_plugin())\n");
 }

@@ -44,8 +44,10 @@ std::string resolve_plugin(const std::string& ref, const std::string& base_dir);
 // not a shared library, no entry point, API version mismatch, duplicate type name.
 std::shared_ptr<PluginLibrary> load_plugin(Registry& registry, const std::string& path);
 
-// Loads every *.so in the LIDA_PLUGIN_PATH directories.
-void load_plugin_path(Registry& registry);
+// Loads every *.so in the LIDA_PLUGIN_PATH directories. A library that cannot be loaded (not
+// a library, no entry point, another API version, a type already registered) is skipped:
+// returned is one line for each, naming the file and why.
+std::vector<std::string> load_plugin_path(Registry& registry);
 
 // Directories listed in LIDA_PLUGIN_PATH (colon-separated) and the built-in plugin dir.
 std::vector<std::string> plugin_search_dirs();
