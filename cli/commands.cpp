@@ -45,7 +45,7 @@ struct RunOptions {
 std::vector<Override> overrides_from(const RunOptions& o) {
   std::vector<Override> out;
   if (o.seed >= 0) out.push_back(Override{"seed", std::to_string(o.seed), "--seed " + std::to_string(o.seed)});
-  for (const auto& s : o.sets) out.push_back(parse_override(s));
+  for (std::size_t i = 0; i < o.sets.size(); ++i) out.push_back(parse_override(o.sets[i], static_cast<int>(i)));
   return out;
 }
 
@@ -115,7 +115,7 @@ int cmd_run(const RunOptions& o, std::istream& in, std::ostream& out, std::ostre
 int cmd_validate(const std::string& file, const std::vector<std::string>& sets, std::ostream& out) {
   Registry reg = make_registry();
   std::vector<Override> ovs;
-  for (const auto& s : sets) ovs.push_back(parse_override(s));
+  for (std::size_t i = 0; i < sets.size(); ++i) ovs.push_back(parse_override(sets[i], static_cast<int>(i)));
   AgentConfig cfg = load_agent_config(file, ovs, reg);
   auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(std::cerr, true);
   Agent agent(cfg, reg, sink);  // module-level checks happen when the modules are configured

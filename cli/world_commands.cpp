@@ -96,7 +96,7 @@ void draw(const WorldToolPlot& plot, const std::string& command, std::ostream& o
 int run_world_command(const WorldCommand& c, Registry& registry, std::ostream& out, std::ostream& err) {
   const std::string what = "`lida world " + c.command + "`";
   std::vector<Override> overrides;
-  for (const std::string& s : c.sets) overrides.push_back(parse_override(s));
+  for (std::size_t i = 0; i < c.sets.size(); ++i) overrides.push_back(parse_override(c.sets[i], static_cast<int>(i)));
   const AgentConfig cfg = load_agent_config(c.file, overrides, registry);
   if (!cfg.world.present) throw ConfigError(c.file + ": no world section; " + what + " needs a " + offered_by(c) + " world");
   const RegisteredType* tool_type = nullptr;

@@ -87,7 +87,7 @@ ExperimentSpec parse_root(YAML::Node root, const std::string& file, const SplitO
           spec.protocol_params = validate_params(pn["params"], rt->manifest, file, "protocol.params", pd);
           for (Diagnostic d : pd.items()) {
             if (const std::string* o = r.override_for(d.path)) {
-              d.file = "--set " + *o;
+              d.file = *o;
               d.line = d.column = 0;
             }
             diag.add(d);
@@ -99,7 +99,7 @@ ExperimentSpec parse_root(YAML::Node root, const std::string& file, const SplitO
             auto it = spec.protocol_params.values().find(name);
             if (o != nullptr && it != spec.protocol_params.values().end()) {
               const ParamValue v = it->second;
-              spec.protocol_params.set(name, v, SourceMark{"--set " + *o, 0, 0, path}, true);
+              spec.protocol_params.set(name, v, SourceMark{*o, 0, 0, path}, true);
             }
           }
         }
@@ -133,17 +133,18 @@ void tidy_numbers(YAML::Node n) {
 SplitOverrides split_experiment_overrides(const std::vector<std::string>& sets, std::optional<std::uint64_t> seed) {
   SplitOverrides out;
   std::vector<Diagnostic> bad;
-  for (const auto& s : sets) {
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    const std::string& s = sets[i];
     Override o;
     try {
-      o = parse_override(s);
+      o = parse_override(s, static_cast<int>(i));
     } catch (const ConfigError& e) {
       bad.insert(bad.end(), e.diagnostics().begin(), e.diagnostics().end());
       continue;
     }
     out.texts.push_back(s);
     if (o.path == "agent" || o.path.rfind("agent[", 0) == 0) {
-      bad.push_back(Diagnostic{"--set " + s, 0, 0, o.path,
+      bad.push_back(Diagnostic{o.text, 0, 0, o.path,
                                "the agent file is set by 'agent'; to change a value in it use agent.<key path>=value "
                                "(e.g. agent.modules.sms.params.eta=0.6)"});
     } else if (o.path.rfind("agent.", 0) == 0) {
@@ -203,7 +204,7 @@ std::vector<ConditionConfig> build_conditions(const ExperimentSpec& spec, const 
     for (const auto& text : overrides) {
       try {
         Override o = parse_override(text);
-        o.text = text + " (protocol condition '" + label + "')";
+        o.text = override_label(text, -1) + " (protocol condition '" + label + "')";
         ovs.push_back(o);
       } catch (const ConfigError& e) {
         add(e.diagnostics());

@@ -68,14 +68,24 @@ Json summary_shape(Protocol& protocol, const std::vector<ConditionConfig>& condi
 // ---------------------------------------------------------------------------------------------
 // Diagnostics of the points
 
+// The text of the override a diagnostic names ("--set[k] text" or "--set text"), or "".
+std::string named_override(const std::string& file) {
+  if (file.rfind("--set ", 0) == 0) return file.substr(6);
+  if (file.rfind("--set[", 0) != 0) return {};
+  const std::size_t close = file.find("] ");
+  return close == std::string::npos ? std::string() : file.substr(close + 2);
+}
+
 // A problem of a point's value points at the value in the sweep file; its own key path and
-// message follow. Overrides are named by their text ("--set key=value"); a key an override
-// added where the file has none (a misspelt `protocl.…`) is named by the file alone, with its
-// key path, which leads back to the override too.
-Diagnostic remap(Diagnostic d, const SweepPoint* point, const SweepSpec& spec) {
-  const bool by_text = d.file.rfind("--set ", 0) == 0;
+// message follow. The experiment names each override by its text and its place in the list it
+// was given (the file's `set`, the command line's, the point's): one of the file is named by
+// its position, one of the command line by its place there (`--set[k] text`). A key an
+// override added where the file has none (a misspelt `protocl.…`) is named by the file alone,
+// with its key path, which leads back to the override too.
+Diagnostic remap(Diagnostic d, const SweepPoint* point, const SweepSpec& spec, const std::vector<std::string>& cli_sets) {
+  const std::string text = named_override(d.file);
+  const bool by_text = !text.empty();
   if (!by_text && (d.line != 0 || d.path.empty())) return d;
-  const std::string text = by_text ? d.file.substr(6) : std::string();
   // For a diagnostic without a position: the override whose key path lies under d.path, in
   // the experiment file or (without its `agent.` prefix) in the agent file.
   auto under = [&](const std::string& override_text) {
@@ -95,6 +105,11 @@ Diagnostic remap(Diagnostic d, const SweepPoint* point, const SweepSpec& spec) {
       if (m == nullptr && matches(t)) m = &mark;
   for (const auto& [t, mark] : spec.set_marks)
     if (m == nullptr && matches(t)) m = &mark;
+  if (m == nullptr && by_text) {
+    const auto it = std::find(cli_sets.begin(), cli_sets.end(), text);
+    if (it != cli_sets.end()) d.file = override_label(text, static_cast<int>(it - cli_sets.begin()));
+    return d;
+  }
   if (m == nullptr) return d;
   if (!d.path.empty()) d.message = d.path + ": " + d.message;
   d.file = m->file;
@@ -218,10 +233,11 @@ SweepPlan validate_sweep(const SweepRequest& req, Registry& registry) {
   Diagnostics diag = ps.diag;
 
   // The command line's overrides must not fight the swept keys either.
-  for (const auto& s : req.sets) {
+  for (std::size_t i = 0; i < req.sets.size(); ++i) {
+    const std::string& s = req.sets[i];
     const std::string path = path_of_override(s);
     if (std::find(spec.keys.begin(), spec.keys.end(), path) != spec.keys.end())
-      diag.add(Diagnostic{"--set " + s, 0, 0, path, "'" + path + "' is swept by " + spec.file + "; fix it or sweep it, not both"});
+      diag.add(Diagnostic{override_label(s, static_cast<int>(i)), 0, 0, path, "'" + path + "' is swept by " + spec.file + "; fix it or sweep it, not both"});
   }
   if (req.seed && std::find(spec.keys.begin(), spec.keys.end(), "seed") != spec.keys.end())
     diag.add(Diagnostic{"--seed " + std::to_string(*req.seed), 0, 0, "seed", "the seed is swept by " + spec.file});
@@ -281,7 +297,7 @@ SweepPlan validate_sweep(const SweepRequest& req, Registry& registry) {
       ds = e.diagnostics();
     }
     for (const auto& d0 : ds) {
-      const Diagnostic d = remap(d0, &pt, spec);
+      const Diagnostic d = remap(d0, &pt, spec, req.sets);
       const std::string key = d.format();
       auto [it, fresh] = where.emplace(key, found.size());
       if (fresh) found.emplace_back(d, std::vector<std::size_t>{});
@@ -402,7 +418,7 @@ SweepOutcome run_sweep(const SweepRequest& req, Registry& registry, std::ostream
       // Checks a protocol can make only when it runs (e.g. a truth channel of the world).
       std::vector<Diagnostic> ds;
       for (const auto& d : e.diagnostics()) {
-        Diagnostic x = remap(d, &pt, spec);
+        Diagnostic x = remap(d, &pt, spec, req.sets);
         x.message += " (" + what + ")";
         ds.push_back(std::move(x));
       }

@@ -221,6 +221,10 @@ Params read_params(const Ctx& ctx, const YAML::Node& node, const Manifest& manif
     }
   }
   r.finish();
+  std::vector<std::pair<std::string, std::string>> inside;
+  for (const auto& [p, name] : ctx.overridden)
+    if (p.size() > path.size() && p.compare(0, path.size(), path) == 0 && p[path.size()] == '.') inside.emplace_back(p, name);
+  params.set_overrides(std::move(inside));
   return params;
 }
 
@@ -331,19 +335,52 @@ std::string read_config_file(const std::string& path) {
   return text;
 }
 
-Override parse_override(const std::string& arg) {
+std::string override_label(const std::string& arg, int index) {
+  return (index < 0 ? std::string("--set ") : "--set[" + std::to_string(index) + "] ") + arg;
+}
+
+Override parse_override(const std::string& arg, int index) {
   const std::size_t eq = arg.find('=');
   std::vector<PathToken> toks;
   if (eq == std::string::npos || eq == 0 || !split_path(arg.substr(0, eq), toks))
-    throw ConfigError("--set " + arg + ": expected key.path=value (e.g. modules.pam.params.threshold=0.5)");
-  return Override{arg.substr(0, eq), arg.substr(eq + 1), arg};
+    throw ConfigError(override_label(arg, index) + ": expected key.path=value (e.g. modules.pam.params.threshold=0.5)");
+  return Override{arg.substr(0, eq), arg.substr(eq + 1), override_label(arg, index)};
 }
+
+namespace {
+
+// A copy of `n` whose nodes have no position: a value parsed from an override's text would
+// otherwise carry line and column inside that text, which a message would show as the file's.
+YAML::Node without_marks(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Map: {
+      YAML::Node out(YAML::NodeType::Map);
+      for (auto it = n.begin(); it != n.end(); ++it) out[without_marks(it->first)] = without_marks(it->second);
+      return out;
+    }
+    case YAML::NodeType::Sequence: {
+      YAML::Node out(YAML::NodeType::Sequence);
+      for (std::size_t i = 0; i < n.size(); ++i) out.push_back(without_marks(n[i]));
+      return out;
+    }
+    case YAML::NodeType::Scalar: {
+      YAML::Node out(n.Scalar());
+      out.SetTag(n.Tag());
+      return out;
+    }
+    case YAML::NodeType::Null: return YAML::Node(YAML::NodeType::Null);
+    case YAML::NodeType::Undefined: break;
+  }
+  return YAML::Node();
+}
+
+}  // namespace
 
 std::vector<std::pair<std::string, std::string>> apply_overrides(YAML::Node& root, const std::vector<Override>& overrides,
                                                                  Diagnostics& diag) {
   std::vector<std::pair<std::string, std::string>> applied;
   for (const auto& o : overrides) {
-    auto fail = [&](const std::string& msg) { diag.add(Diagnostic{"--set " + o.text, 0, 0, o.path, msg}); };
+    auto fail = [&](const std::string& msg) { diag.add(Diagnostic{o.text, 0, 0, o.path, msg}); };
     std::vector<PathToken> toks;
     if (!split_path(o.path, toks)) {
       fail("cannot read the key path");
@@ -356,6 +393,7 @@ std::vector<std::pair<std::string, std::string>> apply_overrides(YAML::Node& roo
       value = YAML::Node(o.value);
     }
     if (!value.IsDefined() || (value.IsNull() && o.value.empty())) value = YAML::Node(std::string());
+    value = without_marks(value);
     YAML::Node cur;
     cur.reset(root);
     std::string canon;

@@ -6,12 +6,13 @@
 namespace lida {
 
 std::string Diagnostic::format() const {
-  std::string out = file.empty() ? std::string("<input>") : file;
-  if (line > 0) {
+  // A message of no file (a usage error such as "--kind x: …") is printed as it is.
+  std::string out = file;
+  if (!file.empty() && line > 0) {
     out.append(":").append(std::to_string(line));
     if (column > 0) out.append(":").append(std::to_string(column));
   }
-  out.append(": ");
+  if (!out.empty()) out.append(": ");
   if (!path.empty()) out.append(path).append(": ");
   out += message;
   return out;

@@ -212,6 +212,14 @@ Diagnostic Params::error(const std::string& name, const std::string& message) co
 
 Diagnostic Params::error_at(const YAML::Node& node, const std::string& path, const std::string& message) const {
   Diagnostic d{origin_.file, 0, 0, origin_.path + "." + path, message};
+  for (auto it = overrides_.rbegin(); it != overrides_.rend(); ++it) {
+    const std::string& p = it->first;
+    if (d.path == p || (d.path.size() > p.size() && d.path.compare(0, p.size(), p) == 0 &&
+                        (d.path[p.size()] == '.' || d.path[p.size()] == '['))) {
+      d.file = it->second;
+      return d;
+    }
+  }
   if (node.IsDefined() && node.Mark().line >= 0) {
     d.line = node.Mark().line + 1;
     d.column = node.Mark().column + 1;

@@ -10,20 +10,38 @@
 
 namespace lida::detail {
 
+namespace {
+
+// `path` is `base` or lies under it.
+bool under(const std::string& path, const std::string& base) {
+  if (path == base) return true;
+  return path.size() > base.size() && path.compare(0, base.size(), base) == 0 &&
+         (base.empty() || path[base.size()] == '.' || path[base.size()] == '[');
+}
+
+}  // namespace
+
 const std::string* YamlSource::override_for(const std::string& path) const {
-  for (const auto& [p, text] : overridden) {
-    if (path == p) return &text;
-    if (path.size() > p.size() && path.compare(0, p.size(), p) == 0 && (path[p.size()] == '.' || path[p.size()] == '['))
-      return &text;
-  }
+  // The last override that reached the path set its value.
+  for (auto it = overridden.rbegin(); it != overridden.rend(); ++it)
+    if (under(path, it->first)) return &it->second;
   return nullptr;
 }
 
 SourceMark YamlSource::mark(const YAML::Node& n, const std::string& path) const {
   SourceMark m{file, 0, 0, path};
+  const bool placed = n.IsDefined() && n.Mark().line >= 0;
   if (const std::string* o = override_for(path)) {
-    m.file = "--set " + *o;
-  } else if (n.IsDefined() && n.Mark().line >= 0) {
+    m.file = *o;
+  } else if (!placed && !path.empty()) {
+    // A key an override added on its way down (`--set nosuch.key=1` adds `nosuch`).
+    for (auto it = overridden.rbegin(); it != overridden.rend(); ++it)
+      if (under(it->first, path)) {
+        m.file = it->second;
+        break;
+      }
+  }
+  if (m.file == file && placed) {
     m.line = n.Mark().line + 1;
     m.column = n.Mark().column + 1;
   }

@@ -18,7 +18,8 @@ add_executable(lida_experiment_tests
   test_sweep.cpp
   test_wolpert_agent.cpp
   test_paper_agent.cpp
-  test_bench_paper.cpp)
+  test_bench_paper.cpp
+  test_override_errors.cpp)
 target_link_libraries(lida_experiment_tests PRIVATE lida_builtins lida::experiment lida_hand1d lida_catch_main)
 target_compile_definitions(lida_experiment_tests PRIVATE
   LIDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -80,18 +80,18 @@ TEST_CASE("overrides: --set goes to the experiment or, with agent., to the agent
   req.sets = {"protocol.params.movements=abc"};
   Run r = run_in_process(req);
   CHECK(r.code == 2);
-  CHECK_THAT(r.err, Contains("--set protocol.params.movements=abc: protocol.params.movements: expected an integer"));
+  CHECK_THAT(r.err, Contains("--set[0] protocol.params.movements=abc: protocol.params.movements: expected an integer"));
 
   req.sets = {"agent.modules.sms.params.believed_mass=heavy"};
   r = run_in_process(req);
   CHECK(r.code == 2);
-  CHECK_THAT(r.err, Contains("--set agent.modules.sms.params.believed_mass=heavy: modules[0].params.believed_mass: "
+  CHECK_THAT(r.err, Contains("--set[0] agent.modules.sms.params.believed_mass=heavy: modules[0].params.believed_mass: "
                              "expected a number in [0.001, 1000], got \"heavy\""));
 
   req.sets = {"novalue"};
   r = run_in_process(req);
   CHECK(r.code == 2);
-  CHECK_THAT(r.err, Contains("--set novalue: expected key.path=value"));
+  CHECK_THAT(r.err, Contains("--set[0] novalue: expected key.path=value"));
 
   req.sets = {"protocol.params.eta_key=modules.smz.params.eta"};
   r = run_in_process(req);
@@ -118,7 +118,7 @@ TEST_CASE("split_experiment_overrides routes agent.* to the agent file and --see
   const SplitOverrides s = split_experiment_overrides({"agent.seed=3", "protocol.params.units=2"}, 9);
   REQUIRE(s.agent.size() == 1);
   CHECK(s.agent[0].path == "seed");
-  CHECK(s.agent[0].text == "agent.seed=3");
+  CHECK(s.agent[0].text == "--set[0] agent.seed=3");
   REQUIRE(s.experiment.size() == 2);
   CHECK(s.experiment[0].path == "protocol.params.units");
   CHECK(s.experiment[1].path == "seed");

@@ -521,7 +521,7 @@ TEST_CASE("a bad value in one point is reported before any point runs", "[experi
   req.sets = {"seed=5"};
   r = run_sweep_in_process(req);
   CHECK(r.code == 2);
-  CHECK_THAT(r.err, Contains("--set seed=5: seed: 'seed' is swept by " + file));
+  CHECK_THAT(r.err, Contains("--set[0] seed=5: seed: 'seed' is swept by " + file));
   CHECK_FALSE(exists(dir + "/out"));
 }
 

@@ -109,3 +109,42 @@ TEST_CASE("a broken library in LIDA_PLUGIN_PATH is skipped with a warning until 
                          "/liblida_fixture_no_entry.so': no entry point 'lida_plugin_entry' (define it with LIDA_PLUGIN(...) "
                          "and build the library with lida_add_plugin())\n");
 }
+
+TEST_CASE("an error in a --set names the override by its place and text, a file's error its position", "[config][overrides][inputs]") {
+  const auto refused = [](const std::string& sets, const std::string& errors) {
+    INFO(sets);
+    const auto r = run_lida("validate config/agents/plugin_demo.yaml " + sets);
+    CHECK(r.exit_code == 2);
+    CHECK(r.err == "lida: configuration error" + std::string(errors.find('\n') + 1 < errors.size() ? "s" : "") + ":\n" + errors);
+  };
+  // The index counts the --set options as typed (--seed is not one); the value of a later
+  // override of the same key is the one checked and blamed.
+  refused("--set seed=3 --set modules.pilot.params.gain=-5",
+          "  --set[1] modules.pilot.params.gain=-5: modules[1].params.gain: expected a number in [0, 100], got -5\n");
+  const auto run = run_lida("run config/agents/plugin_demo.yaml --seed 4 --set seed=3 --set modules.pilot.params.gain=-5");
+  CHECK(run.exit_code == 2);
+  CHECK(run.err ==
+        "lida: configuration error:\n  --set[1] modules.pilot.params.gain=-5: modules[1].params.gain: expected a number in "
+        "[0, 100], got -5\n");
+  refused("--set seed=1 --set seed=x", "  --set[1] seed=x: seed: expected an integer, got \"x\"\n");
+  // A structured value is the override's too, not a position inside its text.
+  refused("--set 'modules.pilot.params={gain: -5}'",
+          "  --set[0] modules.pilot.params={gain: -5}: modules[1].params.gain: expected a number in [0, 100], got -5\n");
+  // A key path the file does not have is the override's unknown key.
+  refused("--set nosuch.key=1",
+          "  --set[0] nosuch.key=1: nosuch: unknown key 'nosuch'; expected one of: name description seed ticks logging "
+          "plugins world modules tasks\n");
+  refused("--set sed=4", "  --set[0] sed=4: sed: unknown key 'sed' (did you mean 'seed'?)\n");
+  refused("--set modules.pilot.params.gian=1",
+          "  --set[0] modules.pilot.params.gian=1: modules[1].params.gian: unknown key 'gian' (did you mean 'gain'?)\n");
+  refused("--set foo", "  --set[0] foo: expected key.path=value (e.g. modules.pam.params.threshold=0.5)\n");
+
+  const std::string file = temp_dir() + "/overridden.yaml";
+  write_file(file, lida::test::read_file(lida::test::source_path("config/agents/plugin_demo.yaml")));
+  write_file(file, "seed: -1\n" + lida::test::read_file(file).substr(lida::test::read_file(file).find("seed: 42\n") + 9));
+  const auto r = run_lida("validate '" + file + "' --set modules.pilot.params.gain=-5");
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find(file + ":1:7: seed: expected an integer in [0, 9223372036854775807], got -1\n") != std::string::npos);
+  CHECK(r.err.find("  --set[0] modules.pilot.params.gain=-5: modules[1].params.gain: expected a number in [0, 100], got -5\n") !=
+        std::string::npos);
+}

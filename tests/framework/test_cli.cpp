@@ -120,7 +120,7 @@ TEST_CASE("lida run prints the effective configuration with overrides applied", 
   CHECK_THAT(r.out, Contains("decay_per_tick: 0.02"));
   auto bad = run_lida("run config/agents/plugin_demo.yaml --set modules.pilot.params.gain=fast");
   CHECK(bad.exit_code == 2);
-  CHECK_THAT(bad.err, Contains("--set modules.pilot.params.gain=fast: modules[1].params.gain: expected a number in [0, 100], got \"fast\""));
+  CHECK_THAT(bad.err, Contains("--set[0] modules.pilot.params.gain=fast: modules[1].params.gain: expected a number in [0, 100], got \"fast\""));
 }
 
 TEST_CASE("log lines carry the logger name, the tick and the cycle, levels are per logger", "[cli][logging]") {
@@ -225,7 +225,7 @@ TEST_CASE("lida list shows extension types under their interface, and --kind sel
   CHECK_THAT(tools.out, StartsWith("lida.world_tool types (1):\n  youbot.probe  [built-in]\n"));
   auto bad = run_lida("list --kind lida.eta_polcy");
   CHECK(bad.exit_code == 2);
-  CHECK(bad.err == "lida: configuration error:\n  <input>: --kind lida.eta_polcy: no such kind of type (did you mean 'lida.eta_policy'?)\n");
+  CHECK(bad.err == "lida: configuration error:\n  --kind lida.eta_polcy: no such kind of type (did you mean 'lida.eta_policy'?)\n");
 }
 
 TEST_CASE("lida world offers the commands of the registered world types, a plugin's too", "[cli][registry]") {

@@ -67,7 +67,7 @@ TEST_CASE("plugins are found by name in the agent's folder and in LIDA_PLUGIN_PA
   ::unsetenv("LIDA_PLUGIN_PATH");
   auto r = lida::test::run_lida("validate config/agents/plugin_demo.yaml --set plugins[0]=nope");
   CHECK(r.exit_code == 2);
-  CHECK_THAT(r.err, Contains("--set plugins[0]=nope: plugins[0]: plugin 'nope' not found; tried:"));
+  CHECK_THAT(r.err, Contains("--set[0] plugins[0]=nope: plugins[0]: plugin 'nope' not found; tried:"));
 }
 
 TEST_CASE("lida list shows plugin types with their parameters", "[plugins][cli]") {

@@ -63,3 +63,28 @@ TEST_CASE("a URDF link with a negative or NaN mass or inertia is an error naming
     }
   }
 }
+
+TEST_CASE("a finger joint listed twice is an error at the list or at the override, not of the kinematics", "[youbot][world][config][inputs]") {
+  const std::string world = temp_dir() + "/twice.yaml";
+  write_text(world, replaced(read_text(source_path("config/worlds/youbot.yaml")),
+                             "finger_joints: [gripper_finger_joint_l, gripper_finger_joint_r]",
+                             "finger_joints: [gripper_finger_joint_l, gripper_finger_joint_l]"));
+  // urdf: is relative to the world file's folder
+  write_text(world, replaced(read_text(world), "../../worlds/youbot/urdf/youbot_arm.urdf", source_path("worlds/youbot/urdf/youbot_arm.urdf")));
+  const std::string in_file = "lida: configuration error:\n  " + world +
+                              ":35:47: world.params.gripper.finger_joints[1]: joint 'gripper_finger_joint_l' is listed "
+                              "twice (also gripper.finger_joints[0])\n";
+  const std::string set = "--set 'world.params.gripper.finger_joints=[gripper_finger_joint_l, gripper_finger_joint_l]'";
+  const std::string by_set = "lida: configuration error:\n  --set[0] world.params.gripper.finger_joints=[gripper_finger_joint_l, "
+                             "gripper_finger_joint_l]: world.params.gripper.finger_joints[1]: joint 'gripper_finger_joint_l' "
+                             "is listed twice (also gripper.finger_joints[0])\n";
+  for (const std::string command : {"validate", "world probe"}) {
+    INFO(command);
+    const auto file_error = run_lida(command + " '" + world + "'");
+    CHECK(file_error.exit_code == 2);
+    CHECK(file_error.err == in_file);
+    const auto set_error = run_lida(command + " config/worlds/youbot.yaml " + set);
+    CHECK(set_error.exit_code == 2);
+    CHECK(set_error.err == by_set);
+  }
+}

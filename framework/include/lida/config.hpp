@@ -19,9 +19,15 @@ namespace lida {
 struct Override {
   std::string path;
   std::string value;
-  std::string text;  // as typed, for error messages
+  // How an error in it is named, in place of a file position: "--set[2] seed=x" (the
+  // override as typed, with its index among the --set options), "--seed 7".
+  std::string text;
 };
-Override parse_override(const std::string& arg);  // throws ConfigError
+// `index` is the override's place among the command's --set options (0 for the first); -1
+// names it "--set key=value". Throws ConfigError.
+Override parse_override(const std::string& arg, int index = -1);
+// "--set[index] arg", or "--set arg" for index -1.
+std::string override_label(const std::string& arg, int index);
 
 struct ConnectionBinding {
   std::string name;

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 #include <variant>
+#include <utility>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
@@ -129,6 +130,10 @@ class Params {
   Diagnostic error_at(const YAML::Node& node, const std::string& path, const std::string& message) const;
 
   void set(const std::string& name, ParamValue v, SourceMark m, bool given);
+  // The overrides (canonical key path → name, e.g. "--set[0] k=v") that set values inside
+  // these parameters, in the order applied: error_at names the last that set a node's path
+  // instead of a position, which for a node an override made would be inside its text.
+  void set_overrides(std::vector<std::pair<std::string, std::string>> overrides) { overrides_ = std::move(overrides); }
   const std::map<std::string, ParamValue>& values() const { return values_; }
   const std::string& owner_type() const { return owner_type_; }
   // Parameter names in the order the manifest declares them.
@@ -143,6 +148,7 @@ class Params {
   std::map<std::string, ParamValue> values_;
   std::map<std::string, SourceMark> marks_;
   std::map<std::string, bool> given_;
+  std::vector<std::pair<std::string, std::string>> overrides_;
 };
 
 // Text form of a value as it appears in YAML (for --print-config, `lida list`).

@@ -19,11 +19,14 @@ namespace lida::detail {
 struct YamlSource {
   std::string file;
   Diagnostics& diag;
-  /// Canonical key path → the text of the --set override that set it (and everything below).
+  /// Canonical key path → the name of the override that set it (and everything below), in
+  /// the order they were applied (Override::text).
   std::vector<std::pair<std::string, std::string>> overridden;
 
+  /// The name of the last override that set `path` or a key above it; nullptr if none did.
   const std::string* override_for(const std::string& path) const;
-  /// The node's position in `file`, or "--set <override>" (no line) if an override set `path`.
+  /// The node's position in `file`, or the override's name (no line) if an override set `path`
+  /// (or, for a node with no position, added `path` on its way to a key below it).
   SourceMark mark(const YAML::Node& n, const std::string& path) const;
   void error(const YAML::Node& n, const std::string& path, const std::string& msg) const;
   void error_at(const SourceMark& m, const std::string& msg) const;

@@ -73,7 +73,7 @@ class ProbeTool final : public WorldTool {
         os << "probe of object.mass " << masses[i] << " kg: " << e.what();
         throw RuntimeError(os.str());
       } catch (const std::invalid_argument& e) {
-        throw ConfigError(r.file + ": " + e.what());
+        throw ConfigError({r.world.params.error("", e.what())});
       } catch (const std::exception& e) {
         std::ostringstream os;
         os << "probe of object.mass " << masses[i] << " kg: " << e.what();

@@ -129,8 +129,19 @@ std::vector<std::string> validate(const WorldConfig& c, const ArmModel& model) {
 
   double min_finger_effort = std::numeric_limits<double>::infinity();
   double min_finger_speed = std::numeric_limits<double>::infinity();
+  std::size_t finger_dofs = 0;
+  bool repeated = false;  // then the number of arm joints is not known
   for (std::size_t i = 0; i < c.gripper.finger_joints.size(); ++i) {
     const std::string field = "gripper.finger_joints[" + std::to_string(i) + "]";
+    const auto first = std::find(c.gripper.finger_joints.begin(), c.gripper.finger_joints.begin() + static_cast<std::ptrdiff_t>(i),
+                                 c.gripper.finger_joints[i]);
+    if (first != c.gripper.finger_joints.begin() + static_cast<std::ptrdiff_t>(i)) {
+      check.error(field, "joint '" + c.gripper.finger_joints[i] + "' is listed twice (also gripper.finger_joints[" +
+                             std::to_string(first - c.gripper.finger_joints.begin()) + "])");
+      repeated = true;
+      continue;
+    }
+    ++finger_dofs;
     const int j = model.joint_index(c.gripper.finger_joints[i]);
     if (j < 0) {
       check.error(field, "no joint '" + c.gripper.finger_joints[i] + "' in " + c.urdf_path);
@@ -150,7 +161,8 @@ std::vector<std::string> validate(const WorldConfig& c, const ArmModel& model) {
                                      " m/s, got " + num(c.gripper.speed));
   }
 
-  const std::size_t arm_joints = static_cast<std::size_t>(model.num_dofs()) - c.gripper.finger_joints.size();
+  if (repeated) return errors;
+  const std::size_t arm_joints = static_cast<std::size_t>(model.num_dofs()) - finger_dofs;
   const auto sized = [&](const std::string& field, std::size_t size) {
     if (size != arm_joints) {
       check.error(field, "must have one entry per arm joint (" + std::to_string(arm_joints) + "), got " +
