@@ -7,6 +7,7 @@
 #include "new_plugin_command.hpp"
 #include "bench_paper.hpp"
 #include "option_checks.hpp"
+#include "plugin_path.hpp"
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -53,7 +54,7 @@ struct RunOptions {
 std::vector<Override> overrides_from(const RunOptions& o) {
   std::vector<Override> out;
   if (o.seed >= 0) out.push_back(Override{"seed", std::to_string(o.seed), "--seed " + std::to_string(o.seed)});
-  for (const auto& s : o.sets) out.push_back(parse_override(s));
+  for (std::size_t i = 0; i < o.sets.size(); ++i) out.push_back(parse_override(o.sets[i], static_cast<int>(i)));
   return out;
 }
 
@@ -70,7 +71,7 @@ bool trace_to_stdout(const std::string& path) {
 Registry make_registry() {
   Registry reg;
   register_builtins(reg);
-  load_plugin_path(reg);
+  load_path_plugins(reg);
   return reg;
 }
 
@@ -265,7 +266,7 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
   Registry world_types;
   try {
     register_builtins(world_types);
-    if (!args.empty() && args.front() == "world") load_plugin_path(world_types);
+    if (!args.empty() && args.front() == "world") load_path_plugins(world_types);
   } catch (const ConfigError& e) {
     err << "lida: configuration error" << (e.diagnostics().size() > 1 ? "s" : "") << ":\n";
     for (const auto& d : e.diagnostics()) err << "  " << d.format() << "\n";

@@ -96,7 +96,7 @@ std::string shown(const std::string& path) { return std::filesystem::path(path).
 
 std::vector<Override> agent_overrides(const std::vector<std::string>& sets) {
   std::vector<Override> ovs;
-  for (const auto& s : sets) ovs.push_back(parse_override(s));
+  for (std::size_t i = 0; i < sets.size(); ++i) ovs.push_back(parse_override(sets[i], static_cast<int>(i)));
   return ovs;
 }
 

@@ -221,6 +221,10 @@ Params read_params(const Ctx& ctx, const YAML::Node& node, const Manifest& manif
     }
   }
   r.finish();
+  std::vector<std::pair<std::string, std::string>> inside;
+  for (const auto& [p, name] : ctx.overridden)
+    if (p.size() > path.size() && p.compare(0, path.size(), path) == 0 && p[path.size()] == '.') inside.emplace_back(p, name);
+  params.set_overrides(std::move(inside));
   return params;
 }
 
@@ -261,11 +265,23 @@ std::vector<std::string> names_of_kind(const Registry& reg, TypeKind k) {
   return out;
 }
 
+// When a plugin of the file failed to load, the types no library provides may be its own: they
+// are named once, in a note on the plugin's error, not as an error each.
+struct FailedPlugins {
+  std::size_t first_error = 0;  // index in the diagnostics
+  bool any = false;
+  std::vector<std::string> unknown;  // "type (key path)"
+};
+
 void unknown_type(const Ctx& ctx, const YAML::Node& n, const std::string& path, const std::string& type,
-                  const Registry& reg, TypeKind k) {
+                  const Registry& reg, TypeKind k, FailedPlugins& failed) {
   const RegisteredType* other = reg.find(type);
   if (other != nullptr) {
     ctx.error(n, path, "'" + type + "' is a " + kind_word(other->manifest.kind) + " type, not a " + kind_word(k) + " type");
+    return;
+  }
+  if (failed.any) {
+    failed.unknown.push_back(type + " (" + path + ")");
     return;
   }
   std::string msg = std::string("unknown ") + kind_word(k) + " type '" + type + "'";
@@ -319,19 +335,52 @@ std::string read_config_file(const std::string& path) {
   return text;
 }
 
-Override parse_override(const std::string& arg) {
+std::string override_label(const std::string& arg, int index) {
+  return (index < 0 ? std::string("--set ") : "--set[" + std::to_string(index) + "] ") + arg;
+}
+
+Override parse_override(const std::string& arg, int index) {
   const std::size_t eq = arg.find('=');
   std::vector<PathToken> toks;
   if (eq == std::string::npos || eq == 0 || !split_path(arg.substr(0, eq), toks))
-    throw ConfigError("--set " + arg + ": expected key.path=value (e.g. modules.pam.params.threshold=0.5)");
-  return Override{arg.substr(0, eq), arg.substr(eq + 1), arg};
+    throw ConfigError(override_label(arg, index) + ": expected key.path=value (e.g. modules.pam.params.threshold=0.5)");
+  return Override{arg.substr(0, eq), arg.substr(eq + 1), override_label(arg, index)};
 }
+
+namespace {
+
+// A copy of `n` whose nodes have no position: a value parsed from an override's text would
+// otherwise carry line and column inside that text, which a message would show as the file's.
+YAML::Node without_marks(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Map: {
+      YAML::Node out(YAML::NodeType::Map);
+      for (auto it = n.begin(); it != n.end(); ++it) out[without_marks(it->first)] = without_marks(it->second);
+      return out;
+    }
+    case YAML::NodeType::Sequence: {
+      YAML::Node out(YAML::NodeType::Sequence);
+      for (std::size_t i = 0; i < n.size(); ++i) out.push_back(without_marks(n[i]));
+      return out;
+    }
+    case YAML::NodeType::Scalar: {
+      YAML::Node out(n.Scalar());
+      out.SetTag(n.Tag());
+      return out;
+    }
+    case YAML::NodeType::Null: return YAML::Node(YAML::NodeType::Null);
+    case YAML::NodeType::Undefined: break;
+  }
+  return YAML::Node();
+}
+
+}  // namespace
 
 std::vector<std::pair<std::string, std::string>> apply_overrides(YAML::Node& root, const std::vector<Override>& overrides,
                                                                  Diagnostics& diag) {
   std::vector<std::pair<std::string, std::string>> applied;
   for (const auto& o : overrides) {
-    auto fail = [&](const std::string& msg) { diag.add(Diagnostic{"--set " + o.text, 0, 0, o.path, msg}); };
+    auto fail = [&](const std::string& msg) { diag.add(Diagnostic{o.text, 0, 0, o.path, msg}); };
     std::vector<PathToken> toks;
     if (!split_path(o.path, toks)) {
       fail("cannot read the key path");
@@ -344,6 +393,7 @@ std::vector<std::pair<std::string, std::string>> apply_overrides(YAML::Node& roo
       value = YAML::Node(o.value);
     }
     if (!value.IsDefined() || (value.IsNull() && o.value.empty())) value = YAML::Node(std::string());
+    value = without_marks(value);
     YAML::Node cur;
     cur.reset(root);
     std::string canon;
@@ -430,7 +480,9 @@ namespace {
 // `top` is the file's top-level map: reading a key marks it as known.
 
 void read_identity(Ctx& ctx, MapReader& top, AgentConfig& cfg) {
-  if (auto n = top.get("name")) read_string(ctx, n, "name", cfg.name);
+  if (auto n = top.get("name"); n.IsDefined() && read_string(ctx, n, "name", cfg.name) &&
+                                cfg.name.find_first_not_of(" \t") == std::string::npos)
+    ctx.error(n, "name", "expected a non-empty name, got \"" + cfg.name + "\"");
   if (auto n = top.get("description")) read_string(ctx, n, "description", cfg.description);
   if (auto n = top.get("seed")) {
     std::int64_t s = 0;
@@ -479,7 +531,7 @@ void read_logging(Ctx& ctx, MapReader& top, AgentConfig& cfg) {
 }
 
 // Plugins first: they add the types the rest of the file may name.
-void read_plugins(Ctx& ctx, MapReader& top, AgentConfig& cfg, Registry& registry) {
+void read_plugins(Ctx& ctx, MapReader& top, AgentConfig& cfg, Registry& registry, FailedPlugins& failed) {
   if (auto n = top.get("plugins")) {
     if (!n.IsSequence()) {
       ctx.error(n, "plugins", "expected a list of plugin names or paths, got " + describe_node(n));
@@ -493,6 +545,7 @@ void read_plugins(Ctx& ctx, MapReader& top, AgentConfig& cfg, Registry& registry
           load_plugin(registry, resolved);
           cfg.plugins.push_back(resolved);
         } catch (const ConfigError& e) {
+          if (!failed.any) failed = FailedPlugins{ctx.diag.size(), true, {}};
           ctx.error(n[i], p, e.what());
         }
       }
@@ -500,14 +553,14 @@ void read_plugins(Ctx& ctx, MapReader& top, AgentConfig& cfg, Registry& registry
   }
 }
 
-void read_world(Ctx& ctx, MapReader& top, AgentConfig& cfg, const Registry& registry) {
+void read_world(Ctx& ctx, MapReader& top, AgentConfig& cfg, const Registry& registry, FailedPlugins& failed) {
   if (auto n = top.get("world"); n.IsDefined() && !n.IsNull()) {
     MapReader r(ctx, n, "world", false);
     cfg.world.mark = ctx.mark(n, "world");
     if (auto t = r.get("type", true); t.IsDefined() && read_string(ctx, t, "world.type", cfg.world.type)) {
       const RegisteredType* rt = registry.find(cfg.world.type);
       if (rt == nullptr || rt->manifest.kind != TypeKind::World) {
-        unknown_type(ctx, t, "world.type", cfg.world.type, registry, TypeKind::World);
+        unknown_type(ctx, t, "world.type", cfg.world.type, registry, TypeKind::World, failed);
       } else {
         cfg.world.registered = rt;
         cfg.world.present = true;
@@ -520,9 +573,10 @@ void read_world(Ctx& ctx, MapReader& top, AgentConfig& cfg, const Registry& regi
 
 // The modules and, by index, each one's `connections` node (read once every name is known);
 // `module_index` maps a module's name to its index.
-void read_modules(Ctx& ctx, MapReader& top, AgentConfig& cfg, const Registry& registry,
+void read_modules(Ctx& ctx, MapReader& top, AgentConfig& cfg, const Registry& registry, FailedPlugins& failed,
                   std::map<std::string, std::size_t>& module_index, std::vector<YAML::Node>& connection_nodes) {
   if (auto n = top.get("modules")) {
+    if (n.IsMap() && n.size() == 0) return;  // `modules: {}`: an agent that says it has none
     if (!n.IsSequence()) {
       ctx.error(n, "modules", "expected a list of modules, got " + describe_node(n));
     } else {
@@ -545,7 +599,7 @@ void read_modules(Ctx& ctx, MapReader& top, AgentConfig& cfg, const Registry& re
         if (type_node.IsDefined() && read_string(ctx, type_node, p + ".type", m.type)) {
           const RegisteredType* rt = registry.find(m.type);
           if (rt == nullptr || rt->manifest.kind != TypeKind::Module)
-            unknown_type(ctx, type_node, p + ".type", m.type, registry, TypeKind::Module);
+            unknown_type(ctx, type_node, p + ".type", m.type, registry, TypeKind::Module, failed);
           else
             m.registered = rt;
         }
@@ -641,7 +695,7 @@ void read_connections(Ctx& ctx, AgentConfig& cfg, const std::map<std::string, st
   }
 }
 
-void read_tasks(Ctx& ctx, MapReader& top, AgentConfig& cfg, const Registry& registry,
+void read_tasks(Ctx& ctx, MapReader& top, AgentConfig& cfg, const Registry& registry, FailedPlugins& failed,
                 const std::map<std::string, std::size_t>& module_index) {
   if (auto n = top.get("tasks")) {
     if (!n.IsSequence()) {
@@ -658,7 +712,7 @@ void read_tasks(Ctx& ctx, MapReader& top, AgentConfig& cfg, const Registry& regi
         if (type_node.IsDefined() && read_string(ctx, type_node, p + ".type", t.type)) {
           const RegisteredType* rt = registry.find(t.type);
           if (rt == nullptr || rt->manifest.kind != TypeKind::Task)
-            unknown_type(ctx, type_node, p + ".type", t.type, registry, TypeKind::Task);
+            unknown_type(ctx, type_node, p + ".type", t.type, registry, TypeKind::Task, failed);
           else
             t.registered = rt;
         }
@@ -705,7 +759,8 @@ AgentConfig parse_root(YAML::Node root, const std::string& file, const std::vect
   cfg.file = file;
   cfg.base_dir = fs::path(file).parent_path().string();
   if (cfg.base_dir.empty()) cfg.base_dir = ".";
-  if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsDefined() || root.IsNull())
+    throw ConfigError({Diagnostic{file, 0, 0, "", "empty agent file: expected a map with at least 'name' and 'modules'"}});
   Ctx ctx{file, diag, {}};
   if (root.IsMap()) ctx.overridden = apply_overrides(root, overrides, diag);
 
@@ -715,14 +770,27 @@ AgentConfig parse_root(YAML::Node root, const std::string& file, const std::vect
   read_identity(ctx, top, cfg);
   read_ticks(ctx, top, cfg);
   read_logging(ctx, top, cfg);
-  read_plugins(ctx, top, cfg, registry);
-  read_world(ctx, top, cfg, registry);
+  FailedPlugins failed;
+  read_plugins(ctx, top, cfg, registry, failed);
+  read_world(ctx, top, cfg, registry, failed);
   std::map<std::string, std::size_t> module_index;
   std::vector<YAML::Node> connection_nodes;
-  read_modules(ctx, top, cfg, registry, module_index, connection_nodes);
+  read_modules(ctx, top, cfg, registry, failed, module_index, connection_nodes);
   read_connections(ctx, cfg, module_index, connection_nodes);
-  read_tasks(ctx, top, cfg, registry, module_index);
+  read_tasks(ctx, top, cfg, registry, failed, module_index);
+  // An agent of nothing is almost always a file that is not an agent file; `modules: {}` (or
+  // `[]`) says that none is meant.
+  const YAML::Node& given = root;
+  if (!given["modules"].IsDefined() && (!given["world"].IsDefined() || given["world"].IsNull()))
+    ctx.error(root, "", "the agent has no modules and no world (write `modules: {}` for an agent of none)");
   top.finish();
+  if (!failed.unknown.empty()) {
+    std::vector<Diagnostic> items = diag.items();
+    std::string note = "\n    not checked, as a plugin that failed to load may provide them:";
+    for (std::size_t i = 0; i < failed.unknown.size(); ++i) note += (i ? ", " : " ") + failed.unknown[i];
+    items[failed.first_error].message += note;
+    throw ConfigError(std::move(items));
+  }
   diag.throw_if_any();
   return cfg;
 }
