@@ -18,7 +18,7 @@ namespace {
 lida::test::CommandResult validate_text(const std::string& name, const std::string& text) {
   const std::string path = temp_dir() + "/" + name;
   write_file(path, text);
-  return run_lida("validate '" + path + "'");
+  return run_lida("validate --kind agent '" + path + "'");
 }
 
 }  // namespace
@@ -38,7 +38,7 @@ TEST_CASE("an empty, a comment-only and a nameless agent file are errors", "[con
   CHECK(nameless.err == "lida: configuration error:\n  " + dir + "/nameless.yaml:1:7: name: expected a non-empty name, got \"\"\n");
 }
 
-TEST_CASE("an agent with neither modules nor a world is an error unless it says `modules: {}`", "[config][inputs]") {
+TEST_CASE("an agent with neither modules nor a world is an error unless its modules are an empty map", "[config][inputs]") {
   const std::string dir = temp_dir();
   const auto bare = validate_text("bare.yaml", "# a test agent\nname: bare\nseed: 3\n");
   CHECK(bare.exit_code == 2);

@@ -80,10 +80,10 @@ TEST_CASE("lida validate runs the checks of the command that runs the file", "[c
   const std::string head = "lida: configuration error:\n  ";
   // An experiment: every condition's agent, with the experiment's overrides.
   refused("validate config/experiments/wolpert1995.yaml --set agent.modules.sms.params.believed_mass=-1",
-          head + "--set agent.modules.sms.params.believed_mass=-1: modules[1].params.believed_mass: expected a number in "
+          head + "--set[0] agent.modules.sms.params.believed_mass=-1: modules[1].params.believed_mass: expected a number in "
                  "[0.001, 1000], got -1\n");
   refused("validate config/experiments/wolpert1995.yaml --set 'protocol.params.etas=[1.0, -2]'",
-          head + "--set protocol.params.etas=[1.0, -2]: protocol.params.etas[1]: expected a number in [1e-06, 2], got -2\n");
+          head + "--set[0] protocol.params.etas=[1.0, -2]: protocol.params.etas[1]: expected a number in [1e-06, 2], got -2\n");
   // A sweep: every point, the point named.
   write_file(dir + "/sweep.yaml", "experiment: " + lida::test::source_path("config/experiments/wolpert1995.yaml") +
                                       "\ngrid:\n  agent.modules.sms.params.believed_mass: [1.0, -1]\n");
@@ -94,8 +94,8 @@ TEST_CASE("lida validate runs the checks of the command that runs the file", "[c
   write_file(dir + "/cut.urdf", lida::test::read_file(lida::test::source_path("worlds/youbot/urdf/youbot_arm.urdf")).substr(0, 3000));
   const auto urdf = run_lida("validate config/worlds/youbot.yaml --set world.params.urdf=" + dir + "/cut.urdf");
   CHECK(urdf.exit_code == 2);
-  CHECK_THAT(urdf.err, Contains(head + "--set world.params.urdf=" + dir + "/cut.urdf: world.params.urdf: " + dir +
-                                "/cut.urdf: not a valid URDF document\n"));
+  CHECK_THAT(urdf.err, Contains(head + "--set[0] world.params.urdf=" + dir + "/cut.urdf: world.params.urdf: " + dir +
+                                "/cut.urdf: not a valid URDF document: Error reading end tag.\n"));
   write_file(dir + "/noworld.yaml", "modules:\n  - name: ws\n    type: lida.workspace\n");
   refused("validate " + dir + "/noworld.yaml --kind world",
           head + dir + "/noworld.yaml: no world section; a world file has one (world: {type: …, params: …})\n");
