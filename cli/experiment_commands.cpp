@@ -51,9 +51,10 @@ void add_experiment_commands(CLI::App& app, CommandSet& set) {
                   "override: protocol.params.x=v, agent.<key path>=v for the agent file, seed=N (repeatable)");
   sub->add_option("--threads", o->threads, "run units on this many threads (the outputs do not depend on it)")
       ->check(integer_in(1, 1024));
-  sub->add_flag("--mpi", o->mpi,
-                "distribute the units over the ranks of an MPI job (mpirun, srun); rank 0 writes the outputs, "
-                "which do not depend on the number of ranks (docs/cluster.md)");
+  auto* mpi = sub->add_flag("--mpi", o->mpi,
+                            "distribute the units over the ranks of an MPI job (mpirun, srun); rank 0 writes the "
+                            "outputs, which do not depend on the number of ranks (docs/cluster.md)");
+  add_rank_timeout_option(*sub, *o, mpi);
   sub->add_flag("--no-plots", o->no_plots, "do not run the protocol's plot script");
   sub->add_flag("--strict", o->strict,
                 "exit 3 when a check of the protocol failed (the summary's passed is false or a check is a fail)");

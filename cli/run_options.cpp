@@ -7,6 +7,8 @@
 
 #include <lida/plugin.hpp>
 
+#include "option_checks.hpp"
+
 namespace lida::cli {
 namespace {
 
@@ -14,6 +16,18 @@ std::atomic<bool> g_stop{false};
 extern "C" void on_run_sigint(int) { g_stop = true; }
 
 }  // namespace
+
+void add_rank_timeout_option(CLI::App& sub, RunOptions& o, CLI::Option* mpi_flag) {
+  // At most a day: a rank silent for longer is lost by any measure, and the deadline arithmetic
+  // stays far from overflow.
+  sub.add_option("--rank-timeout", o.rank_timeout,
+                 "with --mpi: seconds rank 0 waits for a word from another rank (each sends a heartbeat every "
+                 "second) before it takes that rank for stopped, hung or lost, keeps the completed trials and "
+                 "ends the job with exit 1 (default " +
+                     std::to_string(mpi::kDefaultRankTimeout.count()) + "; docs/cluster.md)")
+      ->check(integer_in(1, 86400))
+      ->needs(mpi_flag);
+}
 
 ProgressMode progress_mode(const std::string& choice, std::ostream& err) {
   if (choice == "bar") return ProgressMode::kBar;

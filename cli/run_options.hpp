@@ -4,14 +4,18 @@
 // the registry they load and Ctrl-C, which stops a run after the trials under way.
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <ostream>
 #include <string>
 #include <vector>
 
+#include <lida/experiment/distributed.hpp>
 #include <lida/experiment/progress.hpp>
 #include <lida/registry.hpp>
+
+#include <CLI/CLI.hpp>
 
 namespace lida::cli {
 
@@ -23,6 +27,7 @@ struct RunOptions {
   std::vector<std::string> sets;
   unsigned threads = 1;
   bool mpi = false;
+  std::int64_t rank_timeout = mpi::kDefaultRankTimeout.count();  // seconds
   bool no_plots = false;
   std::string progress = "auto";
 };
@@ -30,6 +35,9 @@ struct RunOptions {
 // The value of --progress (auto, bar, lines, none; the option checks the spelling): auto is a
 // bar when `err` is the terminal's standard error, plain lines otherwise.
 ProgressMode progress_mode(const std::string& choice, std::ostream& err);
+
+// Adds --rank-timeout (it needs `mpi_flag`, the command's --mpi) to `sub`.
+void add_rank_timeout_option(CLI::App& sub, RunOptions& o, CLI::Option* mpi_flag);
 
 // Copies the options into an ExperimentRequest or a SweepRequest (the same fields); `stop` is
 // what Ctrl-C sets.
@@ -41,6 +49,7 @@ void fill_request(Request& req, const RunOptions& o, const std::atomic<bool>* st
   req.sets = o.sets;
   req.threads = o.threads;
   req.mpi = o.mpi;
+  req.rank_timeout = std::chrono::seconds(o.rank_timeout);
   req.plots = !o.no_plots;
   req.progress = progress_mode(o.progress, err);
   req.stop = stop;

@@ -43,7 +43,9 @@ void add_sweep_commands(CLI::App& app, CommandSet& set) {
                   "override for every point: protocol.params.x=v, agent.<key path>=v, seed=N (repeatable)");
   sub->add_option("--threads", o->threads, "run each point's units on this many threads (the outputs do not depend on it)")
       ->check(integer_in(1, 1024));
-  sub->add_flag("--mpi", o->mpi, "run each point's units over the ranks of an MPI job (a build with -DLIDA_WITH_MPI=ON)");
+  auto* mpi =
+      sub->add_flag("--mpi", o->mpi, "run each point's units over the ranks of an MPI job (a build with -DLIDA_WITH_MPI=ON)");
+  add_rank_timeout_option(*sub, *o, mpi);
   sub->add_flag("--no-plots", o->no_plots, "draw no plots (neither the points' nor sweep.png)");
   sub->add_option("--progress", o->progress, "progress on stderr: auto (a bar on a terminal), bar, lines, none")
       ->check(CLI::IsMember({"auto", "bar", "lines", "none"}));

@@ -1,5 +1,6 @@
 #include "lida/experiment/distributed.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cstdio>
@@ -29,7 +30,11 @@ namespace lida {
 
 namespace {
 
+// all_gather's messages: each rank's part to rank 0, then every part from rank 0.
+constexpr int kTagGather = 100;
+
 struct PendingSend {
+  int dest = 0;
   mpi::Bytes data;
   MPI_Request request = MPI_REQUEST_NULL;
 };
@@ -105,6 +110,7 @@ void post(int dest, int tag, Bytes data) {
   if (data.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
     throw RuntimeError("a message of " + std::to_string(data.size()) + " bytes is too large for MPI");
   PendingSend& p = s.pending.emplace_back();
+  p.dest = dest;
   p.data = std::move(data);
   static std::uint8_t none = 0;  // a valid address for an empty message
   void* buffer = p.data.empty() ? &none : p.data.data();
@@ -121,12 +127,15 @@ void progress() {
   }
 }
 
-std::optional<Message> receive() {
+namespace {
+
+// The next message from `source` with `tag` (MPI_ANY_SOURCE, MPI_ANY_TAG: any), if one has arrived.
+std::optional<Message> receive_matching(int source, int tag) {
   progress();
   MpiState& s = state();
   int flag = 0;
   MPI_Status status;
-  MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, s.comm, &flag, &status);
+  MPI_Iprobe(source, tag, s.comm, &flag, &status);
   if (!flag) return std::nullopt;
   int size = 0;
   MPI_Get_count(&status, MPI_BYTE, &size);
@@ -139,46 +148,92 @@ std::optional<Message> receive() {
   return m;
 }
 
-void flush() {
+// The parts of all_gather in one message: each part's size (8 bytes, little-endian), then its bytes.
+Bytes join_parts(const std::vector<Bytes>& parts) {
+  Bytes all;
+  for (const Bytes& b : parts) {
+    for (int i = 0; i < 8; ++i) all.push_back(static_cast<std::uint8_t>(static_cast<std::uint64_t>(b.size()) >> (8 * i)));
+    all.insert(all.end(), b.begin(), b.end());
+  }
+  return all;
+}
+
+std::vector<Bytes> split_parts(const Bytes& all, int count) {
+  std::vector<Bytes> parts;
+  std::size_t at = 0;
+  for (int r = 0; r < count; ++r) {
+    if (all.size() - at < 8) throw std::runtime_error("all_gather: rank 0's message is cut short");
+    std::uint64_t n = 0;
+    for (int i = 0; i < 8; ++i) n |= static_cast<std::uint64_t>(all[at + static_cast<std::size_t>(i)]) << (8 * i);
+    at += 8;
+    if (all.size() - at < n) throw std::runtime_error("all_gather: rank 0's message is cut short");
+    parts.emplace_back(all.begin() + static_cast<std::ptrdiff_t>(at), all.begin() + static_cast<std::ptrdiff_t>(at + n));
+    at += n;
+  }
+  return parts;
+}
+
+}  // namespace
+
+std::optional<Message> receive() { return receive_matching(MPI_ANY_SOURCE, MPI_ANY_TAG); }
+
+void flush(std::optional<std::chrono::seconds> timeout) {
   require_job();
+  const auto deadline = std::chrono::steady_clock::now() + timeout.value_or(std::chrono::seconds(0));
   for (;;) {
     progress();
     if (state().pending.empty()) return;
+    if (timeout && std::chrono::steady_clock::now() > deadline) lose_rank(state().pending.front().dest, *timeout);
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
 }
 
-std::vector<Bytes> all_gather(const Bytes& mine) {
+// Point to point rather than MPI_Allgather, which would wait for a stopped rank forever: rank 0
+// collects every part, waiting at most `timeout` for them, and sends them all to every rank.
+std::vector<Bytes> all_gather(const Bytes& mine, std::chrono::seconds timeout) {
   MpiState& s = state();
   if (!s.started || s.count == 1) return {mine};
-  if (mine.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
-    throw RuntimeError("a message of " + std::to_string(mine.size()) + " bytes is too large for MPI");
-  const int size = static_cast<int>(mine.size());
-  std::vector<int> sizes(static_cast<std::size_t>(s.count));
-  MPI_Allgather(&size, 1, MPI_INT, sizes.data(), 1, MPI_INT, s.comm);
-  std::vector<int> offsets(sizes.size());
-  long long total = 0;
-  for (std::size_t r = 0; r < sizes.size(); ++r) {
-    offsets[r] = static_cast<int>(total);
-    total += sizes[r];
+  if (s.rank != 0) {
+    post(0, kTagGather, mine);
+    for (;;) {
+      if (std::optional<Message> m = receive_matching(0, kTagGather)) return split_parts(m->data, s.count);
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
   }
-  if (total > std::numeric_limits<int>::max()) throw RuntimeError("the ranks' messages are too large for MPI");
-  Bytes all(static_cast<std::size_t>(total) + 1);  // + 1: a valid address when everything is empty
-  std::uint8_t none = 0;
-  MPI_Allgatherv(mine.empty() ? &none : mine.data(), size, MPI_BYTE, all.data(), sizes.data(), offsets.data(),
-                 MPI_BYTE, s.comm);
-  std::vector<Bytes> out;
-  for (std::size_t r = 0; r < sizes.size(); ++r)
-    out.emplace_back(all.begin() + offsets[r], all.begin() + offsets[r] + sizes[r]);
-  return out;
+  std::vector<Bytes> parts(static_cast<std::size_t>(s.count));
+  parts[0] = mine;
+  auto deadline = std::chrono::steady_clock::now() + timeout;
+  auto last = std::chrono::steady_clock::now();
+  for (int r = 1; r < s.count;) {
+    if (std::optional<Message> m = receive_matching(r, kTagGather)) {
+      parts[static_cast<std::size_t>(r)] = std::move(m->data);
+      ++r;
+      continue;
+    }
+    // A pause of this process itself (its node, a Ctrl-Z) is not the other ranks' silence.
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last > std::chrono::seconds(1)) deadline += now - last;
+    last = now;
+    if (now > deadline) lose_rank(r, timeout);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  const Bytes all = join_parts(parts);
+  for (int r = 1; r < s.count; ++r) post(r, kTagGather, all);
+  return parts;
 }
 
 void abort_job(const std::string& message) {
   std::cout.flush();
   std::fprintf(stderr, "lida: rank %d: %s\n", state().rank, message.c_str());
+  end_job(1);
+}
+
+void end_job(int exit_code) {
+  std::cout.flush();
+  std::cerr.flush();
   std::fflush(nullptr);
-  if (state().started) MPI_Abort(MPI_COMM_WORLD, 1);
-  std::_Exit(1);
+  if (state().started) MPI_Abort(MPI_COMM_WORLD, exit_code);
+  std::_Exit(exit_code);
 }
 
 }  // namespace mpi
@@ -199,17 +254,41 @@ namespace mpi {
 void post(int, int, Bytes) { no_mpi(); }
 std::optional<Message> receive() { no_mpi(); }
 void progress() { no_mpi(); }
-void flush() { no_mpi(); }
-std::vector<Bytes> all_gather(const Bytes& mine) { return {mine}; }
+void flush(std::optional<std::chrono::seconds>) { no_mpi(); }
+std::vector<Bytes> all_gather(const Bytes& mine, std::chrono::seconds) { return {mine}; }
 void abort_job(const std::string& message) {
   std::cout.flush();
   std::fprintf(stderr, "lida: rank 0: %s\n", message.c_str());
+  end_job(1);
+}
+void end_job(int exit_code) {
+  std::cout.flush();
+  std::cerr.flush();
   std::fflush(nullptr);
-  std::_Exit(1);
+  std::_Exit(exit_code);
 }
 }  // namespace mpi
 
 #endif
+
+namespace mpi {
+
+std::chrono::milliseconds heartbeat_interval(std::chrono::seconds timeout) {
+  return std::min<std::chrono::milliseconds>(std::chrono::seconds(1), std::chrono::milliseconds(timeout) / 4);
+}
+
+std::string silent_rank(int rank, std::chrono::seconds timeout) {
+  return "rank " + std::to_string(rank) + " sent nothing for " + std::to_string(timeout.count()) +
+         " s (stopped, hung or lost)";
+}
+
+void lose_rank(int rank, std::chrono::seconds timeout) {
+  std::cout.flush();
+  std::fprintf(stderr, "lida: error: %s; ending the job\n", silent_rank(rank, timeout).c_str());
+  end_job(1);
+}
+
+}  // namespace mpi
 
 int launcher_rank() {
   for (const char* name : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK", "SLURM_PROCID"}) {

@@ -22,6 +22,12 @@ namespace lida::detail {
 // unit's result (its tables, trial count, fault, error) to rank 0, which merges every unit in
 // unit order as a single process does. Only the main threads call MPI (MPI_THREAD_FUNNELED);
 // they poll, sleeping briefly, rather than wait in MPI, which would keep a core busy.
+//
+// A rank's main thread posts a heartbeat to rank 0 whenever it posted nothing for a while
+// (heartbeat_interval), so that a long unit does not look like silence. Rank 0 gives up on a
+// rank it heard nothing from for the rank timeout (--rank-timeout): it stops the run as an
+// interrupt does, keeps what the other ranks finished, and ends the job (runner.cpp), since the
+// lost rank's units never come back and MPI_Finalize would wait for it.
 
 namespace {
 
@@ -32,6 +38,7 @@ constexpr int kTagInterrupt = 4;  // k -> 0: I was interrupted (Ctrl-C)
 constexpr int kTagFinished = 5;   // k -> 0: my workers ended; nothing more comes from me
 constexpr int kTagStop = 6;       // 0 -> k: end your units after their current trial
 constexpr int kTagVerdict = 7;    // 0 -> k: how the run ended, so that every rank exits alike
+constexpr int kTagHeartbeat = 8;  // k -> 0: I am alive (nothing else to say for a while)
 
 constexpr std::chrono::milliseconds kPoll{2};
 
@@ -97,7 +104,8 @@ std::uint64_t fnv1a(const std::string& text) {
 // Runs `setup` on every rank, then makes the ranks agree before any unit runs: if it failed
 // anywhere, every rank throws the same failure (rank 0's own, else the lowest failing rank's,
 // naming it), so that rank 0 reports it and every rank exits with the same code.
-void agree_on_setup(const std::function<void()>& setup, const Prepared& p, std::ostream& err) {
+void agree_on_setup(const std::function<void()>& setup, const Prepared& p, std::chrono::seconds rank_timeout,
+                    std::ostream& err) {
   std::exception_ptr failure;
   try {
     setup();
@@ -113,7 +121,7 @@ void agree_on_setup(const std::function<void()>& setup, const Prepared& p, std::
     mine["config"] = fnv1a(p.effective_config);
   }
   std::vector<Json> ranks;
-  for (const auto& b : mpi::all_gather(cbor(mine))) ranks.push_back(from_cbor(b));
+  for (const auto& b : mpi::all_gather(cbor(mine), rank_timeout)) ranks.push_back(from_cbor(b));
   const int me = process_rank();
   for (std::size_t r = 0; r < ranks.size(); ++r) {
     if (ranks[r].at("ok").get<bool>()) continue;
@@ -238,8 +246,10 @@ std::size_t take_unit_result(Json j, std::vector<UnitSlot>& slots, int rank, std
 }  // namespace
 
 // Rank 0: runs units on its own workers and hands out units to every rank until none is left
-// or the run stops; returns once every rank's workers ended and their results are in.
-void serve_units(UnitPool& pool) {
+// or the run stops; returns once every rank's workers ended and their results are in, or the
+// rank that stayed silent past the timeout was given up on (then its words, "" otherwise).
+std::string serve_units(UnitPool& pool, std::ostream& err) {
+  using Clock = std::chrono::steady_clock;
   const int ranks = process_count();
   Dispatcher local(pool.threads);
   std::vector<std::thread> workers;
@@ -257,11 +267,19 @@ void serve_units(UnitPool& pool) {
   std::vector<bool> finished(static_cast<std::size_t>(ranks), false);
   int finished_ranks = 0;
   bool told_to_stop = false;
+  std::vector<Clock::time_point> heard(static_cast<std::size_t>(ranks), Clock::now());
+  Clock::time_point last_poll = Clock::now();
+  std::string lost;
   for (;;) {
     const Dispatcher::Events events = local.take(kPoll);
     for (const unsigned w : events.asked) requests.emplace_back(0, w);
     while (std::optional<mpi::Message> m = mpi::receive()) {
+      const auto source = static_cast<std::size_t>(m->source);
+      if (finished[source]) continue;  // a lost rank come back: its units were given up on
+      heard[source] = Clock::now();
       switch (m->tag) {
+        case kTagHeartbeat:
+          break;
         case kTagRequest:
           requests.emplace_back(m->source, 0u);
           break;
@@ -272,13 +290,28 @@ void serve_units(UnitPool& pool) {
           pool.stop_elsewhere = true;
           break;
         case kTagFinished:
-          finished[static_cast<std::size_t>(m->source)] = true;
+          finished[source] = true;
           ++finished_ranks;
           break;
         default:
           throw std::runtime_error("unexpected message (tag " + std::to_string(m->tag) + ") from rank " +
                                    std::to_string(m->source));
       }
+    }
+    // A pause of this process itself (its node, a Ctrl-Z of the job) is not the others' silence.
+    const Clock::time_point now = Clock::now();
+    if (now - last_poll > std::chrono::seconds(1))
+      for (auto& t : heard) t += now - last_poll;
+    last_poll = now;
+    for (int r = 1; r < ranks && lost.empty(); ++r) {
+      const auto k = static_cast<std::size_t>(r);
+      if (finished[k] || now - heard[k] <= pool.rank_timeout) continue;
+      lost = mpi::silent_rank(r, pool.rank_timeout);
+      err << "lida: error: " << lost << "; ending the job\n";
+      err.flush();
+      finished[k] = true;  // nothing more is awaited from it
+      ++finished_ranks;
+      pool.stop_elsewhere = true;
     }
     if (!told_to_stop && pool.stop()) {
       for (int r = 1; r < ranks; ++r)
@@ -291,12 +324,13 @@ void serve_units(UnitPool& pool) {
       if (!pool.stop() && next < pool.slots.size()) g = static_cast<std::int64_t>(next++);
       if (rank == 0)
         local.answer(worker, g);
-      else
+      else if (!finished[static_cast<std::size_t>(rank)])
         mpi::post(rank, kTagAssign, cbor(Json(g)));
     }
     if (events.running == 0 && finished_ranks == ranks - 1) break;
   }
   for (auto& t : workers) t.join();
+  return lost;
 }
 
 // Any other rank: runs the units rank 0 hands out and sends their results; returns once its
@@ -325,17 +359,24 @@ void work_for_rank0(UnitPool& pool, const ExperimentRequest& req) {
     });
   std::deque<unsigned> waiting;  // workers whose request went to rank 0, in order
   bool told_interrupt = false;
+  const auto heartbeat = mpi::heartbeat_interval(req.rank_timeout);
+  auto last_post = std::chrono::steady_clock::now();
+  auto post = [&](int tag, mpi::Bytes data) {
+    mpi::post(0, tag, std::move(data));
+    last_post = std::chrono::steady_clock::now();
+  };
   for (;;) {
     Dispatcher::Events events = local.take(kPoll);
     for (const unsigned w : events.asked) {
-      mpi::post(0, kTagRequest, {});
+      post(kTagRequest, {});
       waiting.push_back(w);
     }
-    for (auto& r : events.results) mpi::post(0, kTagResult, std::move(r));
+    for (auto& r : events.results) post(kTagResult, std::move(r));
     if (!told_interrupt && req.stop != nullptr && req.stop->load()) {
-      mpi::post(0, kTagInterrupt, {});
+      post(kTagInterrupt, {});
       told_interrupt = true;
     }
+    if (std::chrono::steady_clock::now() - last_post >= heartbeat) post(kTagHeartbeat, {});
     while (std::optional<mpi::Message> m = mpi::receive()) {
       if (m->tag == kTagAssign && !waiting.empty()) {
         local.answer(waiting.front(), from_cbor(m->data).get<std::int64_t>());
@@ -354,13 +395,13 @@ void work_for_rank0(UnitPool& pool, const ExperimentRequest& req) {
 }
 
 // Rank 0, at the end: tells the other ranks how the run ended (`error` null: as `outcome` says).
-void send_verdict(const std::exception_ptr& error, const ExperimentOutcome& outcome) {
+void send_verdict(const std::exception_ptr& error, const ExperimentOutcome& outcome, std::chrono::seconds rank_timeout) {
   Json v{{"trials_done", outcome.trials_done}, {"interrupted", outcome.interrupted}};
   if (error) v["error"] = error_json(error);
   if (!error) v["summary"] = outcome.summary;  // every rank judges --strict alike
   const mpi::Bytes b = cbor(v);
   for (int r = 1; r < process_count(); ++r) mpi::post(r, kTagVerdict, b);
-  mpi::flush();
+  mpi::flush(rank_timeout);
 }
 
 // Any other rank: waits for rank 0's verdict (rank 0 writes the outputs first).

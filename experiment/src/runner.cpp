@@ -102,7 +102,7 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
     }
   };
   if (distributed)
-    agree_on_setup(setup, p, err);
+    agree_on_setup(setup, p, req.rank_timeout, err);
   else
     setup();
   const ExperimentSpec& spec = p.spec;
@@ -157,6 +157,7 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
     }
   };
 
+  std::string lost;  // rank 0: why it gave up on a silent rank ("" when it did not)
   if (!distributed) {
     std::atomic<std::size_t> next{0};
     auto worker = [&] {
@@ -174,13 +175,13 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
       for (auto& t : pool) t.join();
     }
   } else {
-    UnitPool pool{slots, threads, run_slot, stop, failed, stop_elsewhere, progress};
+    UnitPool pool{slots, threads, run_slot, stop, failed, stop_elsewhere, progress, req.rank_timeout};
     // A failure here (not in a unit: those are results) leaves the ranks unable to agree on an
     // end; ending the whole job is the way not to leave any of them waiting.
     Json verdict;
     try {
       if (rank == 0) {
-        serve_units(pool);
+        lost = serve_units(pool, err);
       } else {
         work_for_rank0(pool, req);
         verdict = wait_for_verdict();
@@ -214,6 +215,7 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
 
     ExperimentData data;
     data.interrupted = result.interrupted;
+    if (result.interrupted) data.interrupted_reason = lost;
     data.seed = spec.seed;
     for (const auto& c : conditions) data.condition_labels.push_back(c.label);
     for (auto& s : slots)
@@ -252,13 +254,22 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
     finish();
     return result;
   }
+  if (!lost.empty()) {
+    // The lost rank waits for no verdict and MPI_Finalize would wait for it: end the job here.
+    try {
+      finish();
+    } catch (...) {
+      report_experiment_error(std::current_exception(), req, err);
+    }
+    mpi::end_job(1);
+  }
   try {
     finish();
   } catch (...) {
-    send_verdict(std::current_exception(), result);
+    send_verdict(std::current_exception(), result, req.rank_timeout);
     throw;
   }
-  send_verdict(nullptr, result);
+  send_verdict(nullptr, result, req.rank_timeout);
   return result;
 }
 

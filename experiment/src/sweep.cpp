@@ -246,6 +246,7 @@ SweepPlan validate_sweep(const SweepRequest& req, Registry& registry) {
     for (auto& o : pt.overrides()) er.sets.push_back(std::move(o));
     er.threads = req.threads;
     er.mpi = req.mpi;
+    er.rank_timeout = req.rank_timeout;
     er.plots = req.plots;
     er.progress = req.progress;
     er.stop = req.stop;
@@ -377,7 +378,7 @@ SweepOutcome run_sweep(const SweepRequest& req, Registry& registry, std::ostream
     const bool mine = req.stop != nullptr && req.stop->load();
     if (!req.mpi || process_count() < 2) return mine;
     bool any = false;
-    for (const auto& b : mpi::all_gather(mpi::Bytes{static_cast<std::uint8_t>(mine ? 1 : 0)}))
+    for (const auto& b : mpi::all_gather(mpi::Bytes{static_cast<std::uint8_t>(mine ? 1 : 0)}, req.rank_timeout))
       any = any || (!b.empty() && b[0] != 0);
     return any;
   };

@@ -4,6 +4,7 @@
 // distribution over MPI ranks (mpi_runner.cpp) share them.
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <exception>
 #include <functional>
@@ -93,6 +94,8 @@ struct UnitPool {
   // Rank 0: another rank was interrupted. Other ranks: rank 0 said stop.
   std::atomic<bool>& stop_elsewhere;
   Progress& progress;
+  // Rank 0: how long a rank may stay silent before it is taken for lost (--rank-timeout).
+  std::chrono::seconds rank_timeout;
 };
 
 }  // namespace lida::detail

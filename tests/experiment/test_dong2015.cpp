@@ -533,6 +533,7 @@ TEST_CASE("dong2015: the files and their headers, written to a directory", "[exp
   data.tables["trials"].push_back(exp2_trial(0.9, 2, 30, 0.004));
   data.tables["probe"] = fig3_probe();
   data.interrupted = true;
+  data.interrupted_reason = "rank 1 sent nothing for 5 s (stopped, hung or lost)";
   {
     FileOutputDir out(dir);
     const Json brief = p.write_outputs(data, out);
@@ -561,6 +562,7 @@ TEST_CASE("dong2015: the files and their headers, written to a directory", "[exp
   const Json summary = Json::parse(read_file(dir + "/summary.json"));
   CHECK(summary["protocol"] == "dong2015");
   CHECK(summary["interrupted"] == true);
+  CHECK(summary["interrupted_reason"] == "rank 1 sent nothing for 5 s (stopped, hung or lost)");
   CHECK(summary["passed"] == true);
   CHECK(summary["fig2"]["peak_duration_ticks"] == 23);
   CHECK(summary["fig3"]["curves"].size() == 5);

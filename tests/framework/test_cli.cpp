@@ -48,6 +48,21 @@ TEST_CASE("numeric options are refused with their bounds, never clamped", "[cli]
   CHECK(run_lida(agent + "--ticks 2 --seed 9223372036854775807 --real-time 0").exit_code == 0);
 }
 
+TEST_CASE("the rank timeout option of experiment and sweep takes 1 to 86400 seconds and needs --mpi", "[cli][mpi]") {
+  for (const std::string command : {"experiment config/experiments/wolpert1995.yaml", "sweep config/sweeps/wolpert_mass.yaml"}) {
+    INFO(command);
+    for (const char* value : {"0", "86401", "2.5", "x"}) {
+      auto r = run_lida(command + " --out unused --mpi --rank-timeout " + value);
+      CHECK(r.exit_code == 2);
+      CHECK_THAT(r.err, StartsWith(std::string("--rank-timeout: expected an integer from 1 to 86400, got ") + value + "\n"));
+    }
+    auto alone = run_lida(command + " --out unused --rank-timeout 10");
+    CHECK(alone.exit_code == 2);
+    CHECK_THAT(alone.err, StartsWith("--rank-timeout requires --mpi\n"));
+  }
+  CHECK_FALSE(std::filesystem::exists("unused"));
+}
+
 TEST_CASE("under a launcher only rank 0 reports a usage error", "[cli][mpi]") {
   // What mpirun and srun put into every rank's environment.
   for (const char* name : {"OMPI_COMM_WORLD_RANK", "SLURM_PROCID"}) {

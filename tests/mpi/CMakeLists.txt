@@ -1,6 +1,6 @@
 # Distributed experiment runs (`lida experiment --mpi`, docs/cluster.md): outputs of 1, 2 and 3
 # ranks compared byte for byte with a single process, a failing unit on one rank, a
-# configuration error, an interrupt. Each test starts `mpirun` (a shell script drives it).
+# configuration error, an interrupt, a stopped rank. Each test starts `mpirun` (a shell script drives it).
 if(NOT TARGET lida)
   return()
 endif()
@@ -43,7 +43,8 @@ set(lida_mpi_tests
   "mpi: a unit failing on rank 1 ends every rank with exit 1|fail-rank1|90"
   "mpi: units failing on every rank end the job with exit 1|fail-all|90"
   "mpi: a configuration error is reported once and every rank exits 2|config-error|90"
-  "mpi: Ctrl-C on rank 0 stops every rank, keeps the completed trials, exit 130|interrupt|90")
+  "mpi: Ctrl-C on rank 0 stops every rank, keeps the completed trials, exit 130|interrupt|90"
+  "mpi: a stopped rank is given up on within --rank-timeout, the completed trials kept, exit 1|stopped-rank|150")
 foreach(t ${lida_mpi_tests})
   string(REPLACE "|" ";" parts "${t}")
   list(GET parts 0 name)

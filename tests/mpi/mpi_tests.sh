@@ -222,6 +222,54 @@ interrupt)
   echo "   $rows trials kept"
   ;;
 
+stopped-rank)
+  # Rank 1 is stopped (SIGSTOP, as a hung node) once the run is going: rank 0 must take it for
+  # lost within --rank-timeout (plus the time to end its current trial and write), keep the
+  # completed trials as an interrupted run does, say why, and end the job with exit 1. Only
+  # files of config/ are used, so that CI's MPI stage (no test build) runs this case too.
+  limit=5
+  paper=("$LIDA_SOURCE_DIR/config/experiments/paper.yaml" --set protocol.params.blocks=2
+         --set protocol.params.sequences=2 --progress lines --no-plots)
+  # `timeout`: whatever happens, the case ends.
+  timeout -k 5 120 "$MPIEXEC" "${mpi_flags[@]}" -np 2 "$LIDA" experiment "${paper[@]}" --mpi --threads 1 \
+    --rank-timeout "$limit" --out "$work/out" > "$work/stop.out" 2> "$work/stop.err" < /dev/null &
+  launcher=$!
+  # Rank 1: the process under the launcher whose environment says so (Open MPI, PMIx).
+  rank1=""
+  for _ in $(seq 1 300); do
+    for pid in $(pgrep -f -- "--rank-timeout $limit --out $work/out" || true); do
+      env_of=$(tr '\0' '\n' < "/proc/$pid/environ" 2> /dev/null || true)
+      if [[ $env_of =~ (^|$'\n')(OMPI_COMM_WORLD_RANK|PMIX_RANK)=1($'\n'|$) ]]; then rank1=$pid; fi
+    done
+    # Going: rank 0 printed its first progress line, so both ranks have run trials.
+    if [ -n "$rank1" ] && grep -q '^progress: ' "$work/stop.err"; then break; fi
+    sleep 0.1
+  done
+  [ -n "$rank1" ] || { kill "$launcher" || true; fail "rank 1's process not found"; }
+  grep -q '^progress: ' "$work/stop.err" || { kill "$launcher" || true; fail "the run did not get going"; }
+  kill -STOP "$rank1"
+  stopped=$(date +%s)
+  set +e
+  wait "$launcher"
+  code=$?
+  set -e
+  elapsed=$(( $(date +%s) - stopped ))
+  kill -KILL "$rank1" 2> /dev/null || true
+  echo "-- stop: exit $code after $elapsed s"
+  expect_code 1 stop
+  err=$(cat "$work/stop.err")
+  expect_match "$err" "(^|"$'\n'")lida: error: rank 1 sent nothing for $limit s \(stopped, hung or lost\); ending the job"$'\n' "stderr"
+  [ "$elapsed" -le $((limit + 20)) ] || fail "ended $elapsed s after rank 1 was stopped (timeout $limit s)"
+  out=$(cat "$work/stop.out")
+  expect_match "$out" "experiment paper: [0-9]+/740 trials, 3 conditions, 22 units \(interrupted: the completed trials are kept\)" "stdout"
+  summary=$(cat "$work/out/summary.json")
+  expect_match "$summary" '"interrupted": true' "summary.json"
+  expect_match "$summary" '"interrupted_reason": "rank 1 sent nothing for '"$limit"' s \(stopped, hung or lost\)"' "summary.json"
+  rows=$(($(wc -l < "$work/out/trials.csv") - 1))
+  [ "$rows" -gt 0 ] && [ "$rows" -lt 740 ] || fail "trials.csv has $rows rows"
+  echo "   $rows trials kept"
+  ;;
+
 *)
   fail "unknown case $case_name"
   ;;

@@ -48,6 +48,10 @@ struct ExperimentData {
   std::map<std::string, std::vector<Json>> tables;
   std::vector<std::string> condition_labels;
   bool interrupted = false;
+  // Why the run ended early when that was not a stop request (Ctrl-C), e.g. "rank 1 sent
+  // nothing for 300 s (stopped, hung or lost)"; "" otherwise. A summary states it as
+  // `interrupted_reason`.
+  std::string interrupted_reason;
   std::uint64_t seed = 0;  // the experiment's seed, for an analysis that draws random numbers
 };
 

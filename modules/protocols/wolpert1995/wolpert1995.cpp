@@ -470,6 +470,7 @@ Json Wolpert1995Protocol::write_outputs(const ExperimentData& data, OutputDir& o
                {"peak_bias_decreases_with_eta", check_json(ordering)},
                {"passed", passed},
                {"conditions", conditions}};
+  if (!data.interrupted_reason.empty()) summary["interrupted_reason"] = data.interrupted_reason;
   out.write_json("summary.json", summary);
   report.trials = rows.size();
   report.units = units_;

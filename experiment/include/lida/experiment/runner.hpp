@@ -6,6 +6,7 @@
 // writes the result files. Every file is written atomically.
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <exception>
 #include <iosfwd>
@@ -16,6 +17,7 @@
 #include <spdlog/common.h>
 
 #include "lida/events.hpp"
+#include "lida/experiment/distributed.hpp"
 #include "lida/experiment/progress.hpp"
 #include "lida/registry.hpp"
 
@@ -31,6 +33,10 @@ struct ExperimentRequest {
   // --mpi: distribute the units over the ranks of an MPI job (lida/distributed.hpp); only
   // rank 0 writes files and prints. Without an MPI build this is a usage error.
   bool mpi = false;
+  // --rank-timeout: with mpi, how long rank 0 waits for a word from another rank before it
+  // takes that rank for lost, writes the completed trials as an interrupted run does and ends
+  // the job with exit code 1 (mpi::kDefaultRankTimeout says why five minutes).
+  std::chrono::seconds rank_timeout = mpi::kDefaultRankTimeout;
   bool plots = true;                  // false: --no-plots (the file's `plots` still counts)
   // --strict: experiment_main returns 3 when a check of the protocol failed (see experiment_main).
   bool strict = false;

@@ -8,6 +8,7 @@
 // summaries.
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <iosfwd>
 #include <optional>
@@ -33,6 +34,7 @@ struct SweepRequest {
   std::vector<std::string> sets;      // --set: every point, after the file's `set`
   unsigned threads = 1;               // --threads, for each point's units
   bool mpi = false;                   // --mpi, passed to each point (ExperimentRequest::mpi)
+  std::chrono::seconds rank_timeout = mpi::kDefaultRankTimeout;  // --rank-timeout, as ExperimentRequest's
   bool plots = true;                  // false: --no-plots (no per-point plots, no sweep.png)
   ProgressMode progress = ProgressMode::kLines;
   const std::atomic<bool>* stop = nullptr;  // set to stop (SIGINT); nullptr: never

@@ -140,6 +140,7 @@ Json summary_json(const Analysis& a, const RunFacts& f) {
                {"checks_failed", a.failed_checks},
                {"checks_skipped", a.skipped_checks},
                {"passed", a.passed}};
+  if (!f.interrupted_reason.empty()) summary["interrupted_reason"] = f.interrupted_reason;
   if (!f.reduced.empty())
     summary["reduced_counts_note"] = std::string("the order checks (") + kOrderChecks + ") are not meaningful at this size";
   return summary;
@@ -242,6 +243,7 @@ Json Dong2015Protocol::write_outputs(const ExperimentData& data, OutputDir& out)
   f.probe_rows = probe.size();
   f.counts = count_trials(trials);
   f.interrupted = data.interrupted;
+  f.interrupted_reason = data.interrupted_reason;
   f.reduced = reduced_counts(blocks_, sequences_, training_trials_);
   f.min_duration = min_duration_;
   f.max_duration = max_duration_;

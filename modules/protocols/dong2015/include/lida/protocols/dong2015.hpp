@@ -287,6 +287,7 @@ struct RunFacts {
   std::size_t trials = 0, probe_rows = 0;  // rows of the tables trials and probe
   TrialCounts counts;
   bool interrupted = false;
+  std::string interrupted_reason;    // ExperimentData::interrupted_reason
   std::vector<std::string> reduced;  // reduced_counts
   std::int64_t min_duration = 0, max_duration = 0, probe_duration = 0;
   std::int64_t training_trials = 0, washout_trials = 0;
