@@ -11,6 +11,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(LIDA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LIDA_FUZZ "Build the libFuzzer targets of the config loaders (clang; tests/fuzz, docs/testing.md)" OFF)
 option(LIDA_BUILD_TESTS "Build the Catch2 tests" ON)
 option(LIDA_BUILD_FRAMEWORK "Build the framework, modules and CLI (OFF builds only standalone components)" ON)
 option(LIDA_WERROR "Treat warnings as errors" OFF)

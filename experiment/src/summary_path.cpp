@@ -226,7 +226,7 @@ bool tally_checks(const Json& summary, std::vector<CheckTally>& tallies) {
     const std::optional<CheckStatus> st = check_status(c);
     if (!st) continue;
     any = true;
-    auto it = std::find_if(tallies.begin(), tallies.end(), [&](const CheckTally& t) { return t.name == name; });
+    auto it = std::find_if(tallies.begin(), tallies.end(), [&key = name](const CheckTally& t) { return t.name == key; });
     if (it == tallies.end()) {
       tallies.push_back(CheckTally{});
       tallies.back().name = name;

@@ -29,6 +29,13 @@ class DocumentChecker : public YAML::EventHandler {
   DocumentChecker(const std::string& file, Diagnostics& diag) : file_(file), diag_(diag) {}
 
   void OnDocumentStart(const YAML::Mark& mark) override {
+    // yaml-cpp's parser does not consume a token that cannot start a node (a ',' outside a flow
+    // collection): it reports a document of null there, again and again without end.
+    if (documents_ > 0 && mark.pos == last_start_.pos) {
+      stuck_ = true;
+      return;
+    }
+    last_start_ = mark;
     if (++documents_ == 2)
       add(mark, "", "a second YAML document: a configuration file holds one (remove the '---' line or split the file)");
   }
@@ -51,6 +58,16 @@ class DocumentChecker : public YAML::EventHandler {
     push(mark, tag, true);
   }
   void OnMapEnd() override { stack_.pop_back(); }
+
+  // The parser stopped moving: `mark` is where, `text` the file.
+  bool stuck(const std::string& text) {
+    if (!stuck_) return false;
+    const std::string at = last_start_.pos >= 0 && static_cast<std::size_t>(last_start_.pos) < text.size()
+                               ? std::string(1, text[static_cast<std::size_t>(last_start_.pos)])
+                               : std::string();
+    add(last_start_, "", "invalid YAML: unexpected '" + at + "' where a value should start");
+    return true;
+  }
 
  private:
   // A map or sequence being read: its key path, and for a map whether the next node is a key.
@@ -122,6 +139,8 @@ class DocumentChecker : public YAML::EventHandler {
   const std::string& file_;
   Diagnostics& diag_;
   int documents_ = 0;
+  YAML::Mark last_start_;
+  bool stuck_ = false;
   std::vector<Frame> stack_;
 };
 
@@ -177,6 +196,7 @@ void check_yaml_document(const std::string& text, const std::string& file, Diagn
   YAML::Parser parser(in);
   DocumentChecker checker(file, diag);
   while (parser.HandleNextDocument(checker)) {
+    if (checker.stuck(text)) return;
   }
 }
 

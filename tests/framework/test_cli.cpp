@@ -84,6 +84,16 @@ TEST_CASE("under a launcher only rank 0 reports a usage error", "[cli][mpi]") {
   CHECK_FALSE(odd.err.empty());
 }
 
+TEST_CASE("lida validate exits 2 for a stray comma where a value should start, not loop forever", "[cli][config]") {
+  // Found by the fuzz targets (tests/fuzz/regressions): yaml-cpp's parser reported a document
+  // of null at the comma without end.
+  const std::string file = lida::test::temp_dir() + "/stray_comma.yaml";
+  lida::test::write_file(file, ", a\n");
+  auto r = run_lida("validate " + file);
+  CHECK(r.exit_code == 2);
+  CHECK(r.err == "lida: configuration error:\n  " + file + ":1:1: invalid YAML: unexpected ',' where a value should start\n");
+}
+
 TEST_CASE("lida validate exits 0 for a valid file and 2 with every error listed", "[cli][config]") {
   const std::string bad = lida::test::temp_dir() + "/bad.yaml";
   lida::test::write_file(bad, "seed: x\nmodules:\n  - name: m\n    type: demo.motr\n");

@@ -1,0 +1,1 @@
+, Wolpert,# Wolpert, Ghahramani & Jordan (1995): m Ghaovemenhramani & Jordan (1995): motsve of r
