@@ -4,15 +4,19 @@
 // the registry they load and Ctrl-C or SIGTERM, which stop a run after the trials under way.
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <ostream>
 #include <string>
 #include <vector>
 
+#include <lida/experiment/distributed.hpp>
 #include <lida/experiment/progress.hpp>
 #include <lida/logging.hpp>
 #include <lida/registry.hpp>
+
+#include <CLI/CLI.hpp>
 
 namespace lida::cli {
 
@@ -24,6 +28,7 @@ struct RunOptions {
   std::vector<std::string> sets;
   unsigned threads = 1;
   bool mpi = false;
+  std::int64_t rank_timeout = mpi::kDefaultRankTimeout.count();  // seconds
   bool no_plots = false;
   bool resume = false;
   bool overwrite = false;
@@ -35,6 +40,9 @@ struct RunOptions {
 // bar when `err` is the terminal's standard error, plain lines otherwise.
 ProgressMode progress_mode(const std::string& choice, std::ostream& err);
 
+// Adds --rank-timeout (it needs `mpi_flag`, the command's --mpi) to `sub`.
+void add_rank_timeout_option(CLI::App& sub, RunOptions& o, CLI::Option* mpi_flag);
+
 // Copies the options into an ExperimentRequest or a SweepRequest (the same fields); `stop` is
 // what Ctrl-C sets.
 template <class Request>
@@ -45,6 +53,7 @@ void fill_request(Request& req, const RunOptions& o, const std::atomic<bool>* st
   req.sets = o.sets;
   req.threads = o.threads;
   req.mpi = o.mpi;
+  req.rank_timeout = std::chrono::seconds(o.rank_timeout);
   req.plots = !o.no_plots;
   req.resume = o.resume;
   req.overwrite = o.overwrite;

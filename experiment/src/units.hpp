@@ -4,6 +4,7 @@
 // distribution over MPI ranks (mpi_runner.cpp) share them.
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <exception>
 #include <functional>
@@ -108,6 +109,8 @@ struct UnitPool {
   Progress& progress;
   // Rank 0: called with a unit's index once its result is in (another rank's too).
   std::function<void(std::size_t)> keep;
+  // Rank 0: how long a rank may stay silent before it is taken for lost (--rank-timeout).
+  std::chrono::seconds rank_timeout;
 };
 
 }  // namespace lida::detail

@@ -8,6 +8,7 @@
 // summaries.
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <iosfwd>
 #include <optional>
@@ -34,6 +35,7 @@ struct SweepRequest {
   std::vector<std::string> sets;      // --set: every point, after the file's `set`
   unsigned threads = 1;               // --threads, for each point's units
   bool mpi = false;                   // --mpi, passed to each point (ExperimentRequest::mpi)
+  std::chrono::seconds rank_timeout = mpi::kDefaultRankTimeout;  // --rank-timeout, as ExperimentRequest's
   bool plots = true;                  // false: --no-plots (no per-point plots, no sweep.png)
   bool overwrite = false;             // --overwrite: clear an earlier sweep's files from DIR first
   bool resume = false;                // --resume: continue the sweep in out_dir (see run_sweep)
