@@ -86,7 +86,7 @@ void take_on_writer(const SweepRequest& req, const std::function<void()>& take) 
     }
   }
   if (req.mpi && process_count() > 1) {
-    const std::vector<mpi::Bytes> all = mpi::all_gather(mpi::Bytes{kind});
+    const std::vector<mpi::Bytes> all = mpi::all_gather(mpi::Bytes{kind}, req.rank_timeout);
     const std::uint8_t rank0 = all.empty() || all[0].empty() ? 0 : all[0][0];
     if (!writer && rank0 == 1) throw ConfigError("rank 0 cannot write into " + req.out_dir);
     if (!writer && rank0 == 2) throw RuntimeError("rank 0 cannot write into " + req.out_dir);
