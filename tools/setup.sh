@@ -8,6 +8,8 @@ packages=(
   libeigen3-dev libbullet-dev libyaml-cpp-dev libspdlog-dev libfmt-dev catch2 libcli11-dev
   liburdfdom-dev nlohmann-json3-dev
   python3 python3-matplotlib python3-numpy
+  # the lida Python package (python/, docs/python.md): pybind11, the headers, its tests and examples
+  pybind11-dev python3-dev python3-pytest python3-pandas python3-scipy
 )
 
 missing=()
