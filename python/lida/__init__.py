@@ -196,6 +196,11 @@ class Agent:
         """Runs one tick."""
         self._core.tick()
 
+    def stop(self) -> None:
+        """Ends the run as ``lida run`` ends it: the modules stop and a ``stop`` event is
+        emitted. The next step starts them again (a ``start`` event)."""
+        self._core.stop()
+
     def run_until(self, event_kind: str, max_ticks: int | None = None) -> bool:
         """Runs until an event of ``event_kind`` (e.g. ``"broadcast"``) is emitted, or
         ``max_ticks`` pass; returns whether the event came."""
@@ -234,8 +239,8 @@ class Agent:
         return self._core.events(None if kinds is None else list(kinds), clear)
 
     def reset_trial(self, settings: Mapping[str, float] | None = None, seed: int = 0) -> None:
-        """Starts a new trial: the world reset with ``settings`` (e.g. ``{"mass_kg": 0.3}``; a
-        world reads the names it knows) and re-seeded with ``seed``, the modules' short-term state
+        """Starts a new trial: the world reset with ``settings`` (e.g. ``{"object.mass": 0.3}`` for the youBot; a
+        world refuses a name it does not know: ConfigError) and re-seeded with ``seed``, the modules' short-term state
         reset, tick and cycle back to 0. Long-term memory survives."""
         self._core.reset_trial({str(k): float(v) for k, v in (settings or {}).items()}, int(seed))
 

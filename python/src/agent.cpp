@@ -136,6 +136,13 @@ class PyAgent {
     });
   }
 
+  void stop() {
+    steps([&](Interruptible&) {
+      agent_->stop();
+      return std::int64_t{0};
+    }, false);
+  }
+
   std::int64_t tick_count() const { return agent_->current_tick(); }
   std::int64_t cycle() const { return agent_->current_cycle(); }
   std::string name() const { return config_.name; }
@@ -177,13 +184,13 @@ class PyAgent {
   // One step of Python's at a time on this agent: a second thread calling in while it runs
   // (the GIL is released) is refused rather than raced.
   template <class F>
-  std::int64_t steps(F&& f) {
+  std::int64_t steps(F&& f, bool start = true) {
     std::unique_lock<std::mutex> lock(busy_, std::try_to_lock);
     if (!lock.owns_lock()) throw py::value_error("the agent is already running in another thread");
     std::int64_t result = 0;
     Interruptible in;
     in.run([&] {
-      agent_->start();
+      if (start) agent_->start();
       result = f(in);
     });
     return result;
@@ -207,6 +214,7 @@ void bind_agent(py::module_& m) {
       .def("run", &PyAgent::run, py::arg("ticks"))
       .def("run_cycle", &PyAgent::run_cycle, py::arg("max_ticks") = kForever)
       .def("tick", &PyAgent::tick)
+      .def("stop", &PyAgent::stop)
       .def("run_until", &PyAgent::run_until, py::arg("kind"), py::arg("max_ticks") = kForever)
       .def("reset_trial", &PyAgent::reset_trial, py::arg("values"), py::arg("seed"))
       .def_property_readonly("tick_count", &PyAgent::tick_count)
