@@ -264,8 +264,9 @@ class ExperimentResult:
     Attributes:
         out: the output folder.
         name: the experiment's name.
-        summary: summary.json as a dict (what the protocol's checks found).
-        checks: the summary's ``checks`` (a dict; empty when the protocol has none).
+        summary: summary.json as a dict (every figure of the protocol and its checks).
+        brief: the short summary ``lida experiment`` prints at the end (a dict).
+        checks: the summary's ``checks``, by name (a dict; empty when the protocol has none).
         passed: the summary's ``passed`` (None when it has none).
         tables: every CSV table of the folder as a DataFrame, by file name without ``.csv``.
         files: the files written, relative to ``out``.
@@ -283,12 +284,12 @@ class ExperimentResult:
         self.temporary: bool = temporary
         info = dict(info or {})
         summary_file = self.out / "summary.json"
-        if "summary" in info:
-            self.summary: dict[str, Any] = info["summary"]
-        elif summary_file.exists():
-            self.summary = json.loads(summary_file.read_text())
+        self.brief: dict[str, Any] = info.get("summary", {})
+        """The short summary ``lida experiment`` prints (what the protocol returned)."""
+        if summary_file.exists():
+            self.summary: dict[str, Any] = json.loads(summary_file.read_text())
         else:
-            self.summary = {}
+            self.summary = dict(self.brief)
         self.name: str = info.get("name") or self.summary.get("experiment", self.out.name)
         self.files: list[str] = list(info.get("files", sorted(p.name for p in self.out.iterdir() if p.is_file())))
         self.trials_done: int | None = info.get("trials_done")

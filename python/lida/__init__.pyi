@@ -54,6 +54,7 @@ class ExperimentResult:
     out: Path
     name: str
     summary: dict[str, Any]
+    brief: dict[str, Any]
     tables: dict[str, pandas.DataFrame]
     files: list[str]
     temporary: bool

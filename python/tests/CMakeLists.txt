@@ -12,7 +12,7 @@ set(lida_python_test_env
     PYTHONDONTWRITEBYTECODE=1
     LIDA_SOURCE_DIR=${PROJECT_SOURCE_DIR}
     LIDA_BIN=$<TARGET_FILE:lida>)
-foreach(name agent errors experiment cli_identical sweep threads_and_signals)
+foreach(name agent errors experiment cli_identical sweep threads_and_signals examples)
   add_test(NAME python.${name}
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py)
   set_tests_properties(python.${name} PROPERTIES ENVIRONMENT "${lida_python_test_env}" TIMEOUT 120)

@@ -21,7 +21,9 @@ def test_result_has_summary_tables_and_checks():
     assert result.fig3 is result.tables["fig3_memory_of_errors"]
     assert result.probe is result.tables["probe"]
     assert set(result.tables) == {p[:-4] for p in result.files if p.endswith(".csv")}
-    assert result.checks["fig2_peak_window"] in ("pass", "fail")
+    assert result.checks["fig2_peak_window"]["status"] in ("pass", "fail")
+    assert result.summary["fig2"]["peak_duration_ticks"] == result.brief["fig2_peak_duration_ticks"]
+    assert result.brief["checks"]["fig2_peak_window"] == result.checks["fig2_peak_window"]["status"]
     assert result.passed == result.summary["passed"]
     assert "experiment paper: 60/60 trials" in result.output
     try:
