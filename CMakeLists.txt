@@ -34,8 +34,8 @@ if(LIDA_BUILD_TESTS)
   enable_testing()
 endif()
 
-foreach(dir framework experiment modules worlds agents cli python tests)
-  if(NOT LIDA_BUILD_FRAMEWORK AND dir MATCHES "^(framework|experiment|agents|cli|python)$")
+foreach(dir framework experiment modules worlds agents builtins cli python tests)
+  if(NOT LIDA_BUILD_FRAMEWORK AND dir MATCHES "^(framework|experiment|agents|builtins|cli|python)$")
     continue()
   endif()
   # Without tests Catch2 is not looked for, so the test folders cannot be configured.

@@ -1,20 +1,3 @@
-# register_builtins(): calls the registration function of every library made with
-# lida_add_module(), in the order they were added.
-get_property(lida_builtins GLOBAL PROPERTY LIDA_BUILTINS)
-set(decls "")
-set(calls "")
-set(libs "")
-foreach(b ${lida_builtins})
-  string(APPEND decls "extern \"C\" void lida_register_${b}(lida::Registry&);\n")
-  string(APPEND calls "  lida_register_${b}(registry);\n")
-  list(APPEND libs lida_mod_${b})
-endforeach()
-set(builtins_src ${CMAKE_CURRENT_BINARY_DIR}/builtins.cpp)
-file(CONFIGURE OUTPUT ${builtins_src} CONTENT
-"#include <lida/registry.hpp>\n\n@decls@\nnamespace lida {\nvoid register_builtins(Registry& registry) {\n@calls@}\n}  // namespace lida\n" @ONLY)
-add_library(lida_builtins STATIC ${builtins_src})
-target_link_libraries(lida_builtins PUBLIC lida::framework ${libs})
-
 # The files `lida new-plugin` writes: cli/plugin_template/*.in compiled in as raw strings, each
 # with the path it gets in the project (@NAME@ the plugin's name). Rewritten only when changed.
 set(lida_plugin_template_files "CMakeLists.txt.in=CMakeLists.txt" "plugin.cpp.in=@NAME@.cpp"

@@ -134,3 +134,16 @@ def test_help_documents_the_agent():
         assert word in doc
     for method in (lida.Agent.run, lida.Agent.run_cycle, lida.Agent.run_until, lida.Agent.events, lida.Agent.reset_trial):
         assert method.__doc__
+
+
+def test_the_stubs_name_every_public_name():
+    import inspect
+    from pathlib import Path
+
+    stubs = (Path(lida.__file__).parent / "__init__.pyi").read_text()
+    for name in lida.__all__:
+        assert f"class {name}" in stubs or f"def {name}(" in stubs, name
+    for cls in (lida.Agent, lida.World, lida.Module, lida.ExperimentResult, lida.SweepResult):
+        for name, _ in inspect.getmembers(cls):
+            if not name.startswith("_"):
+                assert f"def {name}(" in stubs or f"    {name}:" in stubs, f"{cls.__name__}.{name}"
