@@ -239,9 +239,10 @@ class Agent:
         return self._core.events(None if kinds is None else list(kinds), clear)
 
     def reset_trial(self, settings: Mapping[str, float] | None = None, seed: int = 0) -> None:
-        """Starts a new trial: the world reset with ``settings`` (e.g. ``{"object.mass": 0.3}`` for the youBot; a
-        world refuses a name it does not know: ConfigError) and re-seeded with ``seed``, the modules' short-term state
-        reset, tick and cycle back to 0. Long-term memory survives."""
+        """Starts a new trial, as a protocol does: the world reset with ``settings`` (the
+        youBot's: ``{"object.mass": 0.3, "start.grasped": 1}``; a name the world does not know
+        is a ConfigError) and re-seeded with ``seed``, the modules' short-term state reset,
+        tick and cycle back to 0. Long-term memory survives."""
         self._core.reset_trial({str(k): float(v) for k, v in (settings or {}).items()}, int(seed))
 
     def summary(self) -> str:

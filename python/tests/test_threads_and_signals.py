@@ -90,6 +90,29 @@ def test_ctrl_c_stops_run_experiment_and_keeps_the_finished_trials(tmp_path):
     assert summary["trials"] == len(trials)
 
 
+def test_ctrl_c_stops_run_sweep_within_its_point(tmp_path):
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text(
+        f"name: long\nexperiment: {PAPER}\n"
+        "set: [plots=false, \"protocol.params.experiments=[exp1]\", protocol.params.blocks=200]\n"
+        "points:\n  - {seed: 1}\n  - {seed: 2}\n"
+    )
+    out = tmp_path / "out"
+    code = f"import sys, lida\nlida.run_sweep({str(sweep)!r}, sys.argv[1], threads=2)\nprint('not interrupted')\n"
+    child = run_python(code, out)
+    units = out / "point-000" / ".units"
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and not (units.is_dir() and len(list(units.iterdir())) >= 2):
+        time.sleep(0.05)
+    assert units.is_dir(), child.communicate()
+    child.send_signal(signal.SIGINT)
+    stdout, stderr = child.communicate(timeout=60)
+    assert child.returncode == -signal.SIGINT, (stdout, stderr)
+    assert stderr.rstrip().splitlines()[-1] == "KeyboardInterrupt"
+    assert json.loads((out / "point-000" / "summary.json").read_text())["interrupted"] is True
+    assert not (out / "point-001").exists()
+
+
 def test_ctrl_c_stops_an_agent_run_and_leaves_it_usable(tmp_path):
     code = (
         "import sys, lida\n"
