@@ -178,6 +178,32 @@ void Agent::start() {
     d["modules"] = config_.modules.size();
     d["tasks"] = tasks_.live_tasks();
   });
+  scene_names_.clear();
+  if (!world_ || !trace_world_ || sinks_.empty()) return;
+  const std::vector<SceneBody> bodies = world_->scene();
+  for (const SceneBody& b : bodies) scene_names_.push_back(b.name);
+  if (bodies.empty()) return;
+  emit("world", "world_geometry", [&](Json& d) {
+    d["units"] = "m";
+    d["up"] = "z";
+    Json& list = d["bodies"] = Json::array();
+    for (const SceneBody& b : bodies) {
+      Json body;
+      body["name"] = b.name;
+      body["kind"] = b.kind;
+      body["color"] = b.color;
+      Json& boxes = body["boxes"] = Json::array();
+      for (const SceneBox& box : b.boxes) {
+        Json j;
+        j["size"] = box.size;
+        j["p"] = box.p;
+        j["q"] = box.q;
+        boxes.push_back(std::move(j));
+      }
+      list.push_back(std::move(body));
+    }
+  });
+  emit_world_pose();
 }
 
 void Agent::stop() {
@@ -214,9 +240,36 @@ void Agent::tick() {
   if (world_) {
     if (body_.tape != nullptr) body_.tape->entries.push_back({WorldTape::Op::kAdvance, 0, 0.0});
     world_->advance();
+    if (!sinks_.empty()) emit_world_state();
   }
   for (auto& obs : observers_) obs(*this);
   if (real_time_factor_ > 0.0) pace();
+}
+
+// Ground truth for the experimenter's sinks, never for modules: the world's truth channels and,
+// with the scene on, every body's pose.
+void Agent::emit_world_state() {
+  const std::vector<Channel>& channels = world_->truths();
+  if (!channels.empty()) {
+    emit("world", "truth", [&](Json& d) {
+      truth_scratch_.resize(channels.size());
+      world_->truth(truth_scratch_);
+      for (std::size_t i = 0; i < channels.size(); ++i) d[channels[i].name] = truth_scratch_[i];
+    });
+  }
+  emit_world_pose();
+}
+
+void Agent::emit_world_pose() {
+  if (scene_names_.empty()) return;
+  emit("world", "world_pose", [&](Json& d) {
+    world_->scene_poses(pose_scratch_);
+    Json& bodies = d["bodies"] = Json::object();
+    for (std::size_t i = 0; i < scene_names_.size() && i < pose_scratch_.size(); ++i) {
+      const ScenePose& p = pose_scratch_[i];
+      bodies[scene_names_[i]] = Json::array({p.p[0], p.p[1], p.p[2], p.q[0], p.q[1], p.q[2], p.q[3]});
+    }
+  });
 }
 
 void Agent::set_real_time_factor(double factor) {
@@ -268,13 +321,34 @@ Module* Agent::module(const std::string& name) const {
   return it == by_name_.end() ? nullptr : it->second;
 }
 
-void Agent::add_sink(EventSink* sink) { sinks_.push_back(sink); }
+void Agent::add_sink(EventSink* sink) {
+  sinks_.push_back(sink);
+  if (!sink->wants("trace")) return;
+  Event e{0, 0, "agent", "trace", Json::object()};
+  e.data["format"] = "lida-trace";
+  e.data["version"] = kTraceFormatVersion;
+  e.data["agent"] = config_.name;
+  e.data["seed"] = config_.seed;
+  sink->on_event(e);
+}
+
 void Agent::remove_sink(EventSink* sink) { std::erase(sinks_, sink); }
 
 void Agent::emit(const std::string& module, const std::string& kind, const std::function<void(Json&)>& fill) {
-  if (kind == config_.ticks.cycle_event) ++clock_.cycle;
+  const bool cycle = kind == config_.ticks.cycle_event;
+  if (cycle) ++clock_.cycle;
   if (!waiting_for_.empty() && kind == waiting_for_) event_hit_ = true;
   if (sinks_.empty()) return;
+  dispatch(module, kind, fill);
+  if (!cycle) return;
+  dispatch("agent", "summaries", [this](Json& d) {
+    Json& summaries = d["modules"] = Json::object();
+    for (const Module* m : module_order_) summaries[m->name()] = m->summary();
+    if (world_) summaries["world"] = world_->summary();
+  });
+}
+
+void Agent::dispatch(const std::string& module, const std::string& kind, const std::function<void(Json&)>& fill) {
   bool wanted = false;
   for (const EventSink* s : sinks_) wanted = wanted || s->wants(kind);
   if (!wanted) return;

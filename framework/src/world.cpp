@@ -38,6 +38,10 @@ const std::vector<Channel>& World::signals() const {
   return none;
 }
 
+std::vector<SceneBody> World::scene() const { return {}; }
+
+void World::scene_poses(std::vector<ScenePose>& out) const { out.clear(); }
+
 void World::signal(std::size_t index, double /*value*/) {
   const std::size_t n = signals().size();
   if (n == 0) throw ConfigError("the world has no signals (signal " + std::to_string(index) + " was sent)");

@@ -100,6 +100,22 @@ void GlobalWorkspaceModule::broadcast(const std::string& trigger) {
     d["codelet"] = w.codelet;
     d["activation"] = w.activation;
     for (const auto& n : w.content.nodes()) d["content"][n.label] = n.act.activation();
+    // Every coalition of this competition, the winner among them, in the order they formed.
+    auto entry = [](const Coalition& c) {
+      Json j;
+      j["codelet"] = c.codelet;
+      j["activation"] = c.activation;
+      Json& content = j["content"] = Json::object();
+      for (const auto& n : c.content.nodes()) content[n.label] = n.act.activation();
+      return j;
+    };
+    Json& all = d["coalitions"] = Json::array();
+    bool placed = false;
+    for (const Coalition& c : coalitions_) {
+      if (!placed && c.id > w.id) all.push_back(entry(w)), placed = true;
+      all.push_back(entry(c));
+    }
+    if (!placed) all.push_back(entry(w));
   });
   if (ctx().log().enabled(spdlog::level::debug))
     ctx().log().debug("broadcast #{} ({} trigger): winner from {} with activation {:.4f}: {}", broadcasts_, trigger,

@@ -172,7 +172,10 @@ TEST_CASE("events carry the tick and the cycle, which the cycle event advances",
   for (const auto& e : sink.events)
     if (e.kind == "decision") decisions.emplace_back(e.tick, e.cycle);
   CHECK(decisions == std::vector<std::pair<std::int64_t, std::int64_t>>{{10, 1}, {20, 2}, {30, 3}});
-  CHECK(sink.events.front().kind == "start");
+  // The trace line the sink got when it was added, then the start.
+  REQUIRE(sink.events.size() >= 2);
+  CHECK(sink.events[0].kind == "trace");
+  CHECK(sink.events[1].kind == "start");
 }
 
 TEST_CASE("a sink gets only the event kinds it wants, with the same data", "[agent]") {

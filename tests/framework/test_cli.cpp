@@ -178,7 +178,9 @@ TEST_CASE("the same seed gives a byte-identical trace, another seed does not", "
   CHECK(ta.size() > 1000);
   CHECK(ta == lida::test::read_file(dir + "/b.jsonl"));
   CHECK(ta != lida::test::read_file(dir + "/c.jsonl"));
-  CHECK_THAT(ta, StartsWith(R"({"tick":0,"cycle":0,"module":"agent","event":"start","data":{"agent":"plugin_demo")"));
+  CHECK_THAT(ta, StartsWith(R"({"tick":0,"cycle":0,"module":"agent","event":"trace","data":{"format":"lida-trace","version":2,"agent":"plugin_demo","seed":42}})"
+                            "\n"
+                            R"({"tick":0,"cycle":0,"module":"agent","event":"start","data":{"agent":"plugin_demo")"));
   CHECK_THAT(ta, Contains(R"({"tick":10,"cycle":1,"module":"pilot","event":"decision","data":{"offset":)"));
   auto tasks = run_lida("run config/agents/plugin_demo.yaml --ticks 5 --set logging.trace_tasks=true --trace " + dir + "/t.jsonl");
   CHECK_THAT(lida::test::read_file(dir + "/t.jsonl"),

@@ -85,10 +85,19 @@ class Agent {
   Logger& log() { return log_; }
   Rng& rng() { return rng_; }
 
+  // Adds a sink. One that wants kind "trace" gets the trace's first line at once, the `trace`
+  // event (tick 0, cycle 0: {"format":"lida-trace","version":kTraceFormatVersion,"agent","seed"}).
   void add_sink(EventSink* sink);
   void remove_sink(EventSink* sink);
   bool listening() const { return !sinks_.empty(); }
+  // Sends an event to the sinks that want its kind; `fill` builds its data only when one does.
+  // After the event that starts a cognitive cycle (ticks.cycle_event) comes `summaries`, every
+  // module's summary() and the world's.
   void emit(const std::string& module, const std::string& kind, const std::function<void(Json&)>& fill);
+  // With the world's 3-D scene on (`--trace-world`), start() emits `world_geometry` and a
+  // `world_pose`, and every tick a `world_pose` after `truth`, for the sinks that want them.
+  void set_trace_world(bool on) { trace_world_ = on; }
+  bool trace_world() const { return trace_world_; }
   void add_tick_observer(std::function<void(Agent&)> f) { observers_.push_back(std::move(f)); }
 
   // A printable summary of the agent, or of one module; "" when there is no such module.
@@ -101,6 +110,9 @@ class Agent {
  private:
   void create_tasks(Diagnostics& diag);
   void pace();
+  void dispatch(const std::string& module, const std::string& kind, const std::function<void(Json&)>& fill);
+  void emit_world_state();
+  void emit_world_pose();
 
   AgentConfig config_;
   Clock clock_;
@@ -129,6 +141,10 @@ class Agent {
   std::string waiting_for_;
   bool event_hit_ = false;
   bool started_ = false;
+  bool trace_world_ = false;
+  std::vector<double> truth_scratch_;
+  std::vector<ScenePose> pose_scratch_;
+  std::vector<std::string> scene_names_;  // the world's scene() bodies, as of the last start()
   double real_time_factor_ = 0.0;
   std::int64_t pace_origin_tick_ = 0;
   double pace_origin_s_ = 0.0;

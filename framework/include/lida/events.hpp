@@ -13,6 +13,11 @@ namespace lida {
 
 using Json = nlohmann::ordered_json;
 
+// The version of the trace format (docs/trace_format.md), in the `trace` event that opens every
+// trace: 2 added that line, `truth`, `summaries`, the broadcast's coalitions and the world's
+// geometry and poses; 1 is the format before, with no such line.
+inline constexpr int kTraceFormatVersion = 2;
+
 // Something that happened in an agent: one line of a trace file.
 struct Event {
   std::int64_t tick = 0;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -38,6 +39,25 @@ class Environment {
   std::size_t actuator_index(const std::string& name) const;  // throws ConfigError if absent
 };
 
+// A world's 3-D scene as the experimenter sees it (a trace with `--trace-world`, a viewer):
+// rigid bodies made of boxes. Lengths in metres, z up; a quaternion is (w, x, y, z).
+struct SceneBox {
+  std::array<double, 3> size{};              // full edge lengths
+  std::array<double, 3> p{};                 // centre, in the body's frame
+  std::array<double, 4> q{1.0, 0.0, 0.0, 0.0};  // orientation in the body's frame
+};
+struct SceneBody {
+  std::string name;   // unique in the scene (a URDF link's name, "object", "table")
+  std::string kind;   // "link", "finger", "object", "table" or "base"
+  std::string color;  // "#rrggbb"
+  std::vector<SceneBox> boxes;
+};
+// Where a body's frame is, in the world frame.
+struct ScenePose {
+  std::array<double, 3> p{};
+  std::array<double, 4> q{1.0, 0.0, 0.0, 0.0};
+};
+
 // A world: an environment plus what only the experimenter sees, and its own clock.
 class World : public Environment {
  public:
@@ -62,6 +82,14 @@ class World : public Environment {
   virtual void signal(std::size_t index, double value);
   // Throws ConfigError naming the world's signals (with "did you mean") if absent.
   std::size_t signal_index(const std::string& name) const;
+
+  // The bodies of the world's 3-D scene as they are built now (after reset()). Ground truth,
+  // like truths(): World, not Environment, so no module sees it. Empty by default (a world
+  // without 3-D geometry).
+  virtual std::vector<SceneBody> scene() const;
+  // Each body's pose now, one per scene() body in its order, into `out` (resized). The
+  // default clears `out`.
+  virtual void scene_poses(std::vector<ScenePose>& out) const;
 };
 
 }  // namespace lida
