@@ -46,6 +46,7 @@ struct RunOptions {
   std::vector<std::string> sets;
   std::vector<std::string> logs;
   std::string trace;
+  bool trace_world = false;
   bool step = false;
   bool print_config = false;
   double real_time = -1.0;
@@ -94,6 +95,7 @@ int cmd_run(const RunOptions& o, std::istream& in, std::ostream& out, std::ostre
     trace = trace_out ? std::make_unique<TraceWriter>(out) : std::make_unique<TraceWriter>(o.trace);
     agent.add_sink(trace.get());
   }
+  agent.set_trace_world(o.trace_world);
   const std::int64_t ticks = o.ticks >= 0 ? o.ticks : cfg.ticks.count;
   g_interrupted = false;
   g_signal = 0;
@@ -212,7 +214,9 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
   run->add_option("--seed", ro.seed, "seed (overrides the file's seed)")->check(integer_in(0));
   run->add_option("--set", ro.sets, "override a parameter: key.path=value (repeatable)");
   run->add_option("--log", ro.logs, "log level, or lida.<module>=LEVEL (repeatable)")->check(log_option());
-  run->add_option("--trace", ro.trace, "write events as JSON lines to this file (- for standard output)");
+  auto* trace_opt = run->add_option("--trace", ro.trace, "write events as JSON lines to this file (- for standard output)");
+  run->add_flag("--trace-world", ro.trace_world, "also trace the world's 3-D geometry and every tick's body poses")
+      ->needs(trace_opt);
   run->add_flag("--step", ro.step, "step through cognitive cycles interactively (stdin)");
   run->add_flag("--print-config", ro.print_config, "print the effective configuration and exit");
   run->add_option("--real-time", ro.real_time, "pace ticks to wall time: factor × ticks.duration_s per tick (0 = off)")

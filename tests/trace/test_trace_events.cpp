@@ -1,8 +1,15 @@
 // The events a trace carries besides the modules' own (docs/trace_format.md): the `trace` line
 // that opens it, the world's `truth` every tick, every module's `summaries` after each
 // broadcast, and the coalitions of each competition in the `broadcast` event.
+#include <sys/wait.h>
+
+#include <array>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <fstream>
 #include <map>
+#include <regex>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -15,6 +22,9 @@
 #include <lida/events.hpp>
 #include <lida/global_workspace.hpp>
 #include <lida/registry.hpp>
+#ifdef LIDA_TRACE_YOUBOT
+#include <lida/youbot/world_adapter.hpp>
+#endif
 
 namespace {
 
@@ -60,6 +70,23 @@ std::string line(const lida::Event& e) {
   w.on_event(e);
   w.close();
   return os.str();
+}
+
+struct Run {
+  int exit_code = -1;
+  std::string output;  // standard output and error
+};
+
+Run run_lida(const std::string& args) {
+  Run r;
+  const std::string cmd = std::string("'") + LIDA_BINARY + "' " + args + " 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (p == nullptr) return r;
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) r.output.append(buf, n);
+  const int status = ::pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
 }
 
 }  // namespace
@@ -213,5 +240,160 @@ TEST_CASE("the lifting agent's trace has one summaries per broadcast and one tru
     CHECK(e.data.contains("object.lift"));
     break;
   }
+}
+#endif
+
+TEST_CASE("the world's scene is traced only with --trace, and a world without one traces none", "[trace]") {
+  const Run alone = run_lida("run '" LIDA_SOURCE_DIR "/config/agents/demo.yaml' --ticks 5 --trace-world");
+  CHECK(alone.exit_code == 2);
+  CHECK(alone.output.find("--trace-world requires --trace") != std::string::npos);
+
+  lida::Registry reg;
+  lida::register_builtins(reg);
+  auto agent = load_agent(reg, "demo.yaml");
+  agent->set_trace_world(true);
+  Checker sink(*agent);
+  agent->add_sink(&sink);
+  agent->run_ticks(20);
+  CHECK(sink.count("truth") == 20);
+  CHECK(sink.count("world_geometry") == 0);
+  CHECK(sink.count("world_pose") == 0);
+}
+
+#ifdef LIDA_TRACE_YOUBOT
+namespace {
+
+std::array<double, 3> position(const Json& pose) { return {pose[0].get<double>(), pose[1].get<double>(), pose[2].get<double>()}; }
+
+// The links and their collision boxes' sizes in the URDF's own text, in file order.
+std::vector<std::pair<std::string, std::array<double, 3>>> urdf_boxes() {
+  std::ifstream in(LIDA_YOUBOT_URDF);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  std::vector<std::pair<std::string, std::array<double, 3>>> out;
+  const std::regex link(R"re(<link name="([^"]+)">([\s\S]*?)</link>)re");
+  const std::regex box(R"re(<collision>[\s\S]*?<box size="([^"]+)"/>)re");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), link); it != std::sregex_iterator(); ++it) {
+    const std::string body = (*it)[2];
+    for (auto b = std::sregex_iterator(body.begin(), body.end(), box); b != std::sregex_iterator(); ++b) {
+      std::istringstream size((*b)[1].str());
+      std::array<double, 3> s{};
+      size >> s[0] >> s[1] >> s[2];
+      out.emplace_back((*it)[1], s);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("the youBot scene's traced geometry matches the URDF and the world, its poses the truth", "[trace][youbot]") {
+  lida::Registry reg;
+  lida::register_builtins(reg);
+  auto agent = load_agent(reg, "lifting.yaml");
+  agent->set_trace_world(true);
+  const auto* world = dynamic_cast<const lida::youbot::YoubotLidaWorld*>(agent->world());
+  REQUIRE(world != nullptr);
+  // Each world_pose against the truth channels and the link frames of the world as it is then.
+  struct PoseCheck : lida::EventSink {
+    const lida::youbot::YoubotLidaWorld* world = nullptr;
+    std::vector<lida::Event> geometry;
+    std::vector<std::int64_t> pose_ticks;
+    std::vector<std::string> mismatches;
+    bool wants(const std::string& kind) const override { return kind == "world_geometry" || kind == "world_pose"; }
+    void on_event(const lida::Event& e) override {
+      if (e.kind == "world_geometry") {
+        geometry.push_back(e);
+        return;
+      }
+      pose_ticks.push_back(e.tick);
+      const Json& bodies = e.data.at("bodies");
+      auto near = [&](const std::string& what, double a, double b) {
+        if (std::abs(a - b) > 1e-12) mismatches.push_back("tick " + std::to_string(e.tick) + " " + what);
+      };
+      const Json& object = bodies.at("object");
+      const char* channels[] = {"object.x", "object.y", "object.z", "object.qw", "object.qx", "object.qy", "object.qz"};
+      for (std::size_t i = 0; i < 7; ++i) near(channels[i], object[i].get<double>(), world->truth_value(channels[i]));
+      // The tip is a point in the tip link's frame (tip_link, tip_offset).
+      const auto& cfg = world->config();
+      const Json& tip_link = bodies.at(cfg.tip_link);
+      const Eigen::Quaterniond q(tip_link[3].get<double>(), tip_link[4].get<double>(), tip_link[5].get<double>(),
+                                 tip_link[6].get<double>());
+      const Eigen::Vector3d p(tip_link[0].get<double>(), tip_link[1].get<double>(), tip_link[2].get<double>());
+      const Eigen::Vector3d tip = p + q * Eigen::Vector3d(cfg.tip_offset[0], cfg.tip_offset[1], cfg.tip_offset[2]);
+      near("tip.x", tip.x(), world->truth_value("tip.x"));
+      near("tip.y", tip.y(), world->truth_value("tip.y"));
+      near("tip.z", tip.z(), world->truth_value("tip.z"));
+      // Every arm body's frame is its URDF link's frame.
+      for (const auto& f : world->simulation()->ground_truth().link_frames) {
+        if (!bodies.contains(f.name)) continue;
+        const auto at = position(bodies.at(f.name));
+        for (std::size_t i = 0; i < 3; ++i) near(f.name + " position", at[i], f.pose.position[static_cast<Eigen::Index>(i)]);
+      }
+    }
+  } sink;
+  sink.world = world;
+  agent->add_sink(&sink);
+  agent->run_ticks(120);
+  CHECK(sink.mismatches == std::vector<std::string>{});
+
+  // One pose at tick 0 (with the geometry) and one per tick after.
+  REQUIRE(sink.pose_ticks.size() == 121);
+  for (std::size_t i = 0; i < sink.pose_ticks.size(); ++i) CHECK(sink.pose_ticks[i] == static_cast<std::int64_t>(i));
+
+  REQUIRE(sink.geometry.size() == 1);
+  const lida::Event& g = sink.geometry[0];
+  CHECK(g.tick == 0);
+  CHECK(g.module == "world");
+  CHECK(g.data.at("units") == "m");
+  CHECK(g.data.at("up") == "z");
+  const Json& bodies = g.data.at("bodies");
+  // The arm: one body per URDF link with a collision box, in the URDF's order, its box the URDF's.
+  const auto urdf = urdf_boxes();
+  REQUIRE(urdf.size() == 9);
+  REQUIRE(bodies.size() == urdf.size() + 2);
+  std::map<std::string, std::size_t> kinds;
+  for (std::size_t i = 0; i < urdf.size(); ++i) {
+    const Json& b = bodies[i];
+    INFO(b.dump());
+    CHECK(b.at("name") == urdf[i].first);
+    REQUIRE(b.at("boxes").size() == 1);
+    for (std::size_t k = 0; k < 3; ++k) CHECK(b.at("boxes")[0].at("size")[k].get<double>() == Approx(urdf[i].second[k]).margin(1e-12));
+    ++kinds[b.at("kind").get<std::string>()];
+  }
+  CHECK(kinds == std::map<std::string, std::size_t>{{"base", 1}, {"link", 6}, {"finger", 2}});
+  const auto& cfg = world->config();
+  const Json& table = bodies[urdf.size()];
+  const Json& object = bodies[urdf.size() + 1];
+  CHECK(table.at("name") == "table");
+  CHECK(table.at("kind") == "table");
+  CHECK(object.at("name") == "object");
+  CHECK(object.at("kind") == "object");
+  for (std::size_t k = 0; k < 3; ++k) {
+    CHECK(table.at("boxes")[0].at("size")[k].get<double>() == Approx(cfg.table.size[k]).margin(1e-12));
+    CHECK(object.at("boxes")[0].at("size")[k].get<double>() == Approx(cfg.object.size[k]).margin(1e-12));
+  }
+  const std::regex color("#[0-9a-f]{6}");
+  for (const Json& b : bodies) CHECK(std::regex_match(b.at("color").get<std::string>(), color));
+}
+
+TEST_CASE("the youBot scene's geometry is traced again after each reset_trial", "[trace][youbot]") {
+  lida::Registry reg;
+  lida::register_builtins(reg);
+  auto agent = load_agent(reg, "lifting.yaml");
+  agent->set_trace_world(true);
+  struct Geometry : lida::EventSink {
+    std::vector<lida::Event> events;
+    bool wants(const std::string& kind) const override { return kind == "world_geometry"; }
+    void on_event(const lida::Event& e) override { events.push_back(e); }
+  } sink;
+  agent->add_sink(&sink);
+  agent->run_ticks(3);
+  agent->reset_trial(lida::TrialSettings{7, {{"object.mass", 0.4}}});
+  agent->run_ticks(3);
+  REQUIRE(sink.events.size() == 2);
+  CHECK(sink.events[1].tick == 0);
+  CHECK(sink.events[1].data == sink.events[0].data);
 }
 #endif

@@ -2,6 +2,8 @@
 
 #include "bullet_scene.hpp"
 
+#include <BulletCollision/CollisionShapes/btBoxShape.h>
+#include <BulletCollision/CollisionShapes/btCompoundShape.h>
 #include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
 
 #include <algorithm>
@@ -570,6 +572,50 @@ GroundTruth YoubotWorld::ground_truth() const {
   g.object_attached = scene_->object_attached();
   g.contacts = restored_contacts_ ? saved_contacts_ : scene_contacts();
   return g;
+}
+
+namespace {
+BodyShape::Box box_of(const btCollisionShape& shape, const Eigen::Isometry3d& origin) {
+  // A btBoxShape keeps its margin inside the half extents it was built with.
+  const auto& box = static_cast<const btBoxShape&>(shape);
+  return BodyShape::Box{2.0 * to_eigen(box.getHalfExtentsWithMargin()), origin};
+}
+}  // namespace
+
+std::vector<BodyShape> YoubotWorld::scene_bodies() const {
+  const ArmModel& model = kinematics_.model();
+  std::vector<BodyShape> bodies;
+  for (const auto& collider : scene_->colliders) {
+    const int body = collider->getUserIndex2();
+    const auto link = static_cast<std::size_t>(scene_->body_link[static_cast<std::size_t>(body + 1)]);
+    const bool finger = std::find(scene_->finger_bodies.begin(), scene_->finger_bodies.end(), body) !=
+                        scene_->finger_bodies.end();
+    BodyShape b;
+    b.name = model.links()[link].name;
+    b.kind = body < 0 ? BodyShape::Kind::Base : finger ? BodyShape::Kind::Finger : BodyShape::Kind::Link;
+    // The compound's children are placed in the Bullet body's frame; the link's frame in it
+    // is link_in_body.
+    const Eigen::Isometry3d body_in_link = scene_->link_in_body[link].inverse();
+    const auto& compound = static_cast<const btCompoundShape&>(*collider->getCollisionShape());
+    for (int k = 0; k < compound.getNumChildShapes(); ++k)
+      b.boxes.push_back(box_of(*compound.getChildShape(k), body_in_link * to_eigen(compound.getChildTransform(k))));
+    bodies.push_back(std::move(b));
+  }
+  bodies.push_back({"table", BodyShape::Kind::Table, {box_of(*scene_->table->getCollisionShape(), Eigen::Isometry3d::Identity())}});
+  bodies.push_back({"object", BodyShape::Kind::Object, {box_of(*scene_->object->getCollisionShape(), Eigen::Isometry3d::Identity())}});
+  return bodies;
+}
+
+void YoubotWorld::scene_poses(std::vector<Eigen::Isometry3d>& out) const {
+  const std::vector<btTransform> frames = scene_->body_frames();
+  out.clear();
+  for (const auto& collider : scene_->colliders) {
+    const int body = collider->getUserIndex2();
+    const auto link = static_cast<std::size_t>(scene_->body_link[static_cast<std::size_t>(body + 1)]);
+    out.push_back(to_eigen(frames[static_cast<std::size_t>(body + 1)]) * scene_->link_in_body[link]);
+  }
+  out.push_back(to_eigen(scene_->table->getWorldTransform()));
+  out.push_back(to_eigen(scene_->object->getCenterOfMassTransform()));
 }
 
 std::vector<Contact> YoubotWorld::scene_contacts() const {

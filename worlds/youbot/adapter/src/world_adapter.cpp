@@ -548,6 +548,43 @@ void YoubotLidaWorld::sense(std::vector<double>& out) const { out = sensor_value
 
 void YoubotLidaWorld::truth(std::vector<double>& out) const { out = truth_values_; }
 
+namespace {
+std::array<double, 3> position_of(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+std::array<double, 4> rotation_of(const Eigen::Matrix3d& r) {
+  const Eigen::Quaterniond q = Eigen::Quaterniond(r).normalized();
+  return {q.w(), q.x(), q.y(), q.z()};
+}
+}  // namespace
+
+std::vector<lida::SceneBody> YoubotLidaWorld::scene() const {
+  std::vector<lida::SceneBody> out;
+  if (!ready_ || !world_) return out;
+  for (const BodyShape& b : world_->scene_bodies()) {
+    lida::SceneBody body;
+    body.name = b.name;
+    // The youBot's orange links on a dark base, dark fingers, a wooden table, a blue box.
+    switch (b.kind) {
+      case BodyShape::Kind::Base: body.kind = "base", body.color = "#4a4f55"; break;
+      case BodyShape::Kind::Link: body.kind = "link", body.color = "#f08a24"; break;
+      case BodyShape::Kind::Finger: body.kind = "finger", body.color = "#2b2d30"; break;
+      case BodyShape::Kind::Table: body.kind = "table", body.color = "#a77b4f"; break;
+      case BodyShape::Kind::Object: body.kind = "object", body.color = "#2f7fd8"; break;
+    }
+    for (const auto& box : b.boxes)
+      body.boxes.push_back({position_of(box.size), position_of(box.origin.translation()), rotation_of(box.origin.linear())});
+    out.push_back(std::move(body));
+  }
+  return out;
+}
+
+void YoubotLidaWorld::scene_poses(std::vector<lida::ScenePose>& out) const {
+  out.clear();
+  if (!ready_ || !world_) return;
+  world_->scene_poses(pose_scratch_);
+  for (const Eigen::Isometry3d& t : pose_scratch_)
+    out.push_back({position_of(t.translation()), rotation_of(t.linear())});
+}
+
 std::string YoubotLidaWorld::summary() const {
   if (!ready_ || !world_) return "youbot world: not configured";
   std::ostringstream os;

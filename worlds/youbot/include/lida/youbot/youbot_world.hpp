@@ -72,6 +72,20 @@ struct GroundTruth {
   std::vector<LinkFrame> link_frames;    ///< every URDF link, from Bullet's link transforms
 };
 
+/// One rigid body of the Bullet scene as it is built, for drawing it: its collider's boxes.
+/// An arm body's frame is the URDF frame of the link it was made for (the links merged into
+/// it bring their boxes); the table's and the object's frames are their centres.
+struct BodyShape {
+  enum class Kind { Base, Link, Finger, Table, Object };
+  struct Box {
+    Eigen::Vector3d size = Eigen::Vector3d::Zero();              ///< m, full edge lengths
+    Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();   ///< in the body's frame
+  };
+  std::string name;  ///< the URDF link's name, "table" or "object"
+  Kind kind = Kind::Link;
+  std::vector<Box> boxes;
+};
+
 /// A snapshot of the simulation at the end of a tick, for starting trials from
 /// the same state (YoubotWorld::save_state / restore_state). Everything is
 /// copied bit for bit from Bullet's state; what Bullet caches between steps
@@ -154,6 +168,13 @@ class YoubotWorld {
   const SensorReading& sensors() const { return sensors_; }
   /// Throws SimulationFault after a fault.
   GroundTruth ground_truth() const;
+
+  /// The scene's bodies as Bullet holds them (box sizes and placements read from the
+  /// colliders): the arm's bodies from the base out, then the table and the object.
+  std::vector<BodyShape> scene_bodies() const;
+  /// The world frame of each of scene_bodies(), in its order, into `out` (resized), as of the
+  /// end of the last tick.
+  void scene_poses(std::vector<Eigen::Isometry3d>& out) const;
 
   /// Actuator torque peaks (|τ|, N m) per arm joint over the last tick.
   const std::vector<double>& tick_peak_torques() const { return tick_peak_torques_; }

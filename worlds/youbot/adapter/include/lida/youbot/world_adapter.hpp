@@ -68,6 +68,9 @@ class YoubotLidaWorld final : public World {
   std::string summary() const override;
   const std::vector<Channel>& signals() const override { return signals_; }
   void signal(std::size_t index, double value) override;
+  // The Bullet scene (YoubotWorld::scene_bodies): the arm's links, the table and the object.
+  std::vector<lida::SceneBody> scene() const override;
+  void scene_poses(std::vector<lida::ScenePose>& out) const override;
 
   // The configuration read by configure() (before trial overrides).
   const WorldConfig& config() const { return config_; }
@@ -110,6 +113,7 @@ class YoubotLidaWorld final : public World {
   std::vector<double> actuator_values_;
   std::vector<double> sensor_values_;
   std::vector<double> truth_values_;
+  mutable std::vector<Eigen::Isometry3d> pose_scratch_;
 
   double object_rest_z_ = 0.0;
   bool grasped_ = false;
