@@ -7,9 +7,11 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <regex>
+#include <set>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -397,3 +399,85 @@ TEST_CASE("the youBot scene's geometry is traced again after each reset_trial", 
   CHECK(sink.events[1].data == sink.events[0].data);
 }
 #endif
+
+namespace {
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The kinds the sources emit: ctx().emit("KIND", …) in modules, emit("MODULE", "KIND", …) and
+// dispatch(…) in the kernel and the experiment runner, and the trace line the kernel builds.
+std::set<std::string> emitted_in_sources() {
+  namespace fs = std::filesystem;
+  const std::regex module_form(R"re(emit\(\s*"([a-z_]+)"\s*(,\s*\[|\)))re");
+  const std::regex agent_form(R"re((emit|dispatch)\(\s*"[a-z_]+"\s*,\s*"([a-z_]+)")re");
+  const std::regex built(R"re(Event \w+\{[^,{}]+,[^,{}]+,\s*"[a-z_]+"\s*,\s*"([a-z_]+)")re");
+  std::set<std::string> kinds;
+  for (const char* dir : {"framework", "modules", "worlds", "agents", "experiment", "cli"}) {
+    for (const auto& entry : fs::recursive_directory_iterator(std::string(LIDA_SOURCE_DIR) + "/" + dir)) {
+      const std::string ext = entry.path().extension().string();
+      if (!entry.is_regular_file() || (ext != ".cpp" && ext != ".hpp")) continue;
+      const std::string text = read_text(entry.path().string());
+      for (auto it = std::sregex_iterator(text.begin(), text.end(), module_form); it != std::sregex_iterator(); ++it)
+        kinds.insert((*it)[1]);
+      for (auto it = std::sregex_iterator(text.begin(), text.end(), agent_form); it != std::sregex_iterator(); ++it)
+        kinds.insert((*it)[2]);
+      for (auto it = std::sregex_iterator(text.begin(), text.end(), built); it != std::sregex_iterator(); ++it)
+        kinds.insert((*it)[1]);
+    }
+  }
+  return kinds;
+}
+
+// The kinds a traced run of an agent file meets, with the world's scene and every task run.
+std::set<std::string> emitted_by_run(const std::string& file, std::int64_t ticks) {
+  lida::Registry reg;
+  lida::register_builtins(reg);
+  auto cfg = lida::load_agent_config(std::string(LIDA_SOURCE_DIR) + "/config/agents/" + file,
+                                     {lida::Override{"logging.trace_tasks", "true", "test"}}, reg);
+  lida::Agent agent(cfg, reg);
+  agent.set_trace_world(true);
+  struct Kinds : lida::EventSink {
+    std::set<std::string> kinds;
+    void on_event(const lida::Event& e) override { kinds.insert(e.kind); }
+  } sink;
+  agent.add_sink(&sink);
+  agent.run_ticks(ticks);
+  agent.stop();
+  return sink.kinds;
+}
+
+}  // namespace
+
+TEST_CASE("every event kind the code emits is documented in docs/trace_format.md", "[trace][docs]") {
+  const std::string doc = read_text(std::string(LIDA_SOURCE_DIR) + "/docs/trace_format.md");
+  REQUIRE(!doc.empty());
+  std::set<std::string> documented;
+  const std::regex heading(R"re((^|\n)### `([a-z_]+)`\n)re");
+  for (auto it = std::sregex_iterator(doc.begin(), doc.end(), heading); it != std::sregex_iterator(); ++it)
+    documented.insert((*it)[2]);
+
+  const std::set<std::string> in_sources = emitted_in_sources();
+  // The sources hold at least the kinds the contract with the viewer names.
+  for (const char* k : {"trace", "truth", "summaries", "world_geometry", "world_pose", "broadcast", "estimate", "start"})
+    CHECK(in_sources.count(k) == 1);
+  std::set<std::string> met = in_sources;
+  for (const auto& [file, ticks] : std::vector<std::pair<std::string, std::int64_t>>{
+           {"demo.yaml", 500}, {"lifting.yaml", 420}, {"wolpert_hand.yaml", 300}}) {
+    const std::set<std::string> kinds = emitted_by_run(file, ticks);
+    CHECK(kinds.count("truth") == 1);
+    met.insert(kinds.begin(), kinds.end());
+  }
+  std::vector<std::string> undocumented, stale;
+  for (const auto& k : met)
+    if (documented.count(k) == 0) undocumented.push_back(k);
+  for (const auto& k : documented)
+    if (in_sources.count(k) == 0) stale.push_back(k);
+  INFO("kinds with no '### `KIND`' section in docs/trace_format.md, and sections of kinds nothing emits");
+  CHECK(undocumented == std::vector<std::string>{});
+  CHECK(stale == std::vector<std::string>{});
+}
