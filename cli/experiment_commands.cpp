@@ -16,6 +16,8 @@ namespace {
 
 struct ExperimentOptions : RunOptions {
   bool strict = false;
+  std::vector<std::string> trace_trials;
+  bool trace_world = false;
 };
 
 int run_experiment_command(const ExperimentOptions& o, std::ostream& out, std::ostream& err) {
@@ -32,6 +34,8 @@ int run_experiment_command(const ExperimentOptions& o, std::ostream& out, std::o
     ExperimentRequest req;
     fill_request(req, o, stop, err);
     req.strict = o.strict;
+    req.trace_trials = o.trace_trials;
+    req.trace_world = o.trace_world;
     return experiment_main(req, registry, out, err);
   });
 }
@@ -67,6 +71,12 @@ void add_experiment_commands(CLI::App& app, CommandSet& set) {
       ->check(log_option());
   sub->add_flag("--strict", o->strict,
                 "exit 3 when a check of the protocol failed (the summary's passed is false or a check is a fail)");
+  auto* trace_trials = sub->add_option(
+      "--trace-trials", o->trace_trials,
+      "write the trace of the trial CONDITION:KEY=VALUE[:KEY=VALUE…] chooses (e.g. exp2:rate=0.1:sequence=0:trial=31) "
+      "to DIR/traces/; changes no other output (repeatable; docs/experiments.md)");
+  sub->add_flag("--trace-world", o->trace_world, "with --trace-trials: also the world's 3-D geometry and body poses")
+      ->needs(trace_trials);
   sub->add_option("--progress", o->progress, "progress on stderr: auto (a bar on a terminal), bar, lines, none")
       ->check(CLI::IsMember({"auto", "bar", "lines", "none"}));
   set.add(sub, [o](std::istream&, std::ostream& out, std::ostream& err) { return run_experiment_command(*o, out, err); });

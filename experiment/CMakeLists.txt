@@ -15,6 +15,7 @@ add_library(lida_experiment SHARED
   src/unit_store.cpp
   src/sweep.cpp
   src/sweep_file.cpp
+  src/trial_traces.cpp
 )
 add_library(lida::experiment ALIAS lida_experiment)
 set_target_properties(lida_experiment PROPERTIES OUTPUT_NAME lida_experiment EXPORT_NAME experiment)

@@ -165,7 +165,7 @@ OutputKind experiment_output_kind() {
   OutputKind k;
   k.marker = "effective_config.yaml";
   k.names = {"faults.json"};
-  k.dirs = {".units"};
+  k.dirs = {".units", "traces"};
   k.suffixes = {".csv", ".json", ".md", ".png", ".yaml"};
   k.resumable = true;
   return k;

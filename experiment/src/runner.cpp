@@ -20,6 +20,7 @@
 #include "lida/experiment/output_dir.hpp"
 #include "lida/experiment/output_lock.hpp"
 #include "lida/experiment/plot_scripts.hpp"
+#include "lida/experiment/trial_traces.hpp"
 #include "lida/experiment/unit_store.hpp"
 #include "lida/format.hpp"
 #include "mpi_runner.hpp"
@@ -59,6 +60,15 @@ Prepared prepare(const ExperimentRequest& req, Registry& registry) {
       s.unit = u;
       p.slots.push_back(std::move(s));
     }
+  }
+
+  if (!req.trace_trials.empty()) {
+    if (req.mpi) throw ConfigError("--trace-trials: not with --mpi (the traces are written where the units run)");
+    std::vector<std::string> labels;
+    for (const auto& c : p.conditions) labels.push_back(c.label);
+    std::vector<std::pair<std::size_t, std::size_t>> units;
+    for (const auto& s : p.slots) units.emplace_back(s.condition, s.unit);
+    p.traced = resolve_trace_trials(req.trace_trials, *p.protocol, p.spec.protocol_type, labels, units, p.spec.seed);
   }
 
   YAML::Node eff = p.spec.to_yaml();
@@ -129,9 +139,22 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
     } else if (!store->exists() && fs::is_regular_file(dir->path("summary.json"))) {
       already_complete = true;
       for (auto& s : p.slots) s.saved = true;
+      for (const TracedTrial& t : p.traced)
+        if (!fs::is_regular_file(dir->path(t.file)))
+          throw ConfigError("--trace-trials " + t.spec + ": the run in " + req.out_dir +
+                            " is complete and --resume runs nothing; its trace is not in " + dir->path("traces") +
+                            " (trace it into another directory)");
     } else if (store->exists()) {
+      // A kept unit with a chosen trial whose trace is missing runs again (its rows come out the same).
+      auto untraced = [&](const UnitSlot& s) {
+        return std::any_of(p.traced.begin(), p.traced.end(), [&](const TracedTrial& t) {
+          return t.slot == static_cast<std::size_t>(&s - p.slots.data()) && !fs::is_regular_file(dir->path(t.file));
+        });
+      };
       for (auto& s : p.slots)
-        if (std::optional<UnitRecord> r = store->load(s.condition, s.unit)) {
+        if (untraced(s)) {
+          continue;
+        } else if (std::optional<UnitRecord> r = store->load(s.condition, s.unit)) {
           s.tables = std::move(r->tables);
           s.trials_done = r->trials;
           s.fault = std::move(r->fault);
@@ -148,6 +171,11 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
         }
     }
     if (!already_complete) store->create();
+    if (!p.traced.empty() && !already_complete) {
+      std::error_code ec;
+      fs::create_directories(dir->path("traces"), ec);
+      if (ec) throw RuntimeError("cannot create " + dir->path("traces") + ": " + ec.message());
+    }
   };
   if (distributed)
     agree_on_setup(setup, p, req.rank_timeout, err);
@@ -206,11 +234,16 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
       std::unique_ptr<Protocol> unit_protocol = configured_protocol(spec);
       UnitRunnerImpl runner(agent, seeds.protocol_rng, spec.seed, slot.condition, conditions[slot.condition].label, slot,
                             stop, progress);
+      std::vector<const TracedTrial*> traced;
+      for (const TracedTrial& t : p.traced)
+        if (t.slot == g) traced.push_back(&t);
+      if (!traced.empty()) runner.trace_trials(std::move(traced), req.out_dir, spec.name, req.trace_world);
       try {
         unit_protocol->run_unit(slot.unit, runner);
       } catch (const UnitStopped&) {
       }
       agent.stop();
+      runner.end_trace();
     } catch (const RuntimeError& e) {
       // Name where it happened: the condition, the unit and the trial (the world names the tick).
       const std::string where = "condition '" + conditions[slot.condition].label + "', unit " + std::to_string(slot.unit) +

@@ -17,6 +17,7 @@
 #include "lida/events.hpp"
 #include "lida/experiment/experiment_file.hpp"
 #include "lida/experiment/progress.hpp"
+#include "lida/experiment/trial_traces.hpp"
 #include "lida/protocol.hpp"
 #include "lida/random.hpp"
 
@@ -49,6 +50,31 @@ class UnitRunnerImpl final : public UnitRunner {
                  UnitSlot& slot, std::function<bool()> stop, Progress& progress)
       : agent_(agent), rng_(rng), seed_(seed), condition_(condition), label_(label), slot_(slot), stop_(std::move(stop)),
         progress_(progress) {}
+  ~UnitRunnerImpl() override {
+    try {
+      end_trace();
+    } catch (const std::exception&) {
+    }
+  }
+  UnitRunnerImpl(const UnitRunnerImpl&) = delete;
+  UnitRunnerImpl& operator=(const UnitRunnerImpl&) = delete;
+
+  // The unit's trials to trace (--trace-trials), into `dir`/t.file, with the world's scene if
+  // `world`. The traces change nothing the unit does: each is a sink that only reads.
+  void trace_trials(std::vector<const TracedTrial*> trials, std::string dir, std::string experiment, bool world) {
+    traced_ = std::move(trials);
+    trace_dir_ = std::move(dir);
+    experiment_ = std::move(experiment);
+    trace_world_ = world;
+  }
+  // Ends the open trace once the trial's `stop` came (or the unit ended: call after agent.stop()).
+  void end_trace() {
+    if (!trace_) return;
+    agent_.remove_sink(trace_.get());
+    agent_.set_trace_world(false);
+    std::unique_ptr<TrialTrace> t = std::move(trace_);
+    t->close();
+  }
 
   Agent& agent() override { return agent_; }
   Rng& rng() override { return rng_; }
@@ -60,9 +86,25 @@ class UnitRunnerImpl final : public UnitRunner {
       slot_.stopped = true;
       throw UnitStopped{};
     }
+    // A chosen trial's trace is added before the events of its start, and the previous one
+    // (which takes the previous trial's `stop`) is closed once the reset is through.
+    const TracedTrial* chosen = nullptr;
+    for (const TracedTrial* t : traced_)
+      if (t->index == slot_.trials_begun) chosen = t;
+    std::unique_ptr<TrialTrace> previous = std::move(trace_);
+    if (chosen != nullptr) {
+      trace_ = std::make_unique<TrialTrace>(trace_dir_ + "/" + chosen->file, agent_.trace_event(),
+                                            trial_event(experiment_, *chosen), agent_.started());
+      agent_.add_sink(trace_.get());
+    }
     if (clear_ltm) clear_long_term_memory(agent_);
     ++slot_.trials_begun;
+    agent_.set_trace_world(chosen != nullptr && trace_world_);
     agent_.reset_trial(settings);
+    if (previous) {
+      agent_.remove_sink(previous.get());
+      previous->close();
+    }
   }
   void record(const std::string& table, Json row) override { slot_.tables[table].push_back(std::move(row)); }
   bool interrupted() const override {
@@ -84,6 +126,10 @@ class UnitRunnerImpl final : public UnitRunner {
   UnitSlot& slot_;
   std::function<bool()> stop_;
   Progress& progress_;
+  std::vector<const TracedTrial*> traced_;
+  std::string trace_dir_, experiment_;
+  bool trace_world_ = false;
+  std::unique_ptr<TrialTrace> trace_;
 };
 
 // Everything a run needs before its first unit starts; every rank of a distributed run builds
@@ -95,6 +141,7 @@ struct Prepared {
   std::vector<UnitSlot> slots;  // the units, numbered globally in condition order
   std::size_t trials_total = 0;
   std::string effective_config;  // the text of effective_config.yaml
+  std::vector<TracedTrial> traced;  // --trace-trials
 };
 
 // What the units of one run share, whichever process runs them.

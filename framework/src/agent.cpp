@@ -321,15 +321,18 @@ Module* Agent::module(const std::string& name) const {
   return it == by_name_.end() ? nullptr : it->second;
 }
 
-void Agent::add_sink(EventSink* sink) {
-  sinks_.push_back(sink);
-  if (!sink->wants("trace")) return;
+Event Agent::trace_event() const {
   Event e{0, 0, "agent", "trace", Json::object()};
   e.data["format"] = "lida-trace";
   e.data["version"] = kTraceFormatVersion;
   e.data["agent"] = config_.name;
   e.data["seed"] = config_.seed;
-  sink->on_event(e);
+  return e;
+}
+
+void Agent::add_sink(EventSink* sink) {
+  sinks_.push_back(sink);
+  if (sink->wants("trace")) sink->on_event(trace_event());
 }
 
 void Agent::remove_sink(EventSink* sink) { std::erase(sinks_, sink); }

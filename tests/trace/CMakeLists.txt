@@ -5,7 +5,7 @@ endif()
 # The trace's events (docs/trace_format.md): the `trace` line, `truth`, `summaries`, the
 # broadcast's coalitions, on the demo agent and, with the youBot world, the lifting agent and
 # the world's geometry and poses (--trace-world).
-add_executable(lida_trace_tests test_trace_events.cpp)
+add_executable(lida_trace_tests test_trace_events.cpp test_trace_trials.cpp)
 target_link_libraries(lida_trace_tests PRIVATE lida_builtins lida_catch_main)
 target_compile_definitions(lida_trace_tests PRIVATE LIDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(lida_trace_tests PRIVATE LIDA_BINARY="$<TARGET_FILE:lida>")

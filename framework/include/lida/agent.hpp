@@ -90,6 +90,10 @@ class Agent {
   void add_sink(EventSink* sink);
   void remove_sink(EventSink* sink);
   bool listening() const { return !sinks_.empty(); }
+  // The trace's first line for this agent, as add_sink() gives it.
+  Event trace_event() const;
+  // Between start() and stop().
+  bool started() const { return started_; }
   // Sends an event to the sinks that want its kind; `fill` builds its data only when one does.
   // After the event that starts a cognitive cycle (ticks.cycle_event) comes `summaries`, every
   // module's summary() and the world's.

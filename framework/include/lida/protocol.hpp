@@ -82,6 +82,18 @@ class Protocol {
   virtual std::size_t units(std::size_t condition) const = 0;
   virtual std::size_t trials_per_unit(std::size_t condition) const = 0;
   virtual void run_unit(std::size_t unit, UnitRunner& runner) = 0;
+  // The trials of unit `unit` of condition `condition` before it runs, in the order run_unit
+  // begins them: for each, the values of the `trials` table's columns that identify it (the row
+  // run_unit records for it holds the same). `rng` is the unit's stream as run_unit gets it
+  // (UnitRunner::rng), `experiment_seed` UnitRunner::experiment_seed(). For choosing trials to
+  // trace (`lida experiment --trace-trials`); none by default: the trials cannot be chosen.
+  virtual std::vector<Json> trial_keys(std::size_t condition, std::size_t unit, Rng rng,
+                                       std::uint64_t experiment_seed) const {
+    (void)condition, (void)unit, (void)rng, (void)experiment_seed;
+    return {};
+  }
+  // Short names a choice of trials may use for trial_keys' columns: {short, column}.
+  virtual std::vector<std::pair<std::string, std::string>> trial_key_aliases() const { return {}; }
   // Turns the recorded tables into result files (CSV, JSON, report); returns a summary.
   virtual Json write_outputs(const ExperimentData& data, OutputDir& out) = 0;
   // Python script (path relative to the source tree's tools/plots) that draws the plots

@@ -38,8 +38,8 @@ struct OutputKind {
 };
 
 // An experiment's files: effective_config.yaml, the CSV, JSON, Markdown, PNG and YAML files its
-// protocol, its plot script and the runner (faults.json) write, and the units kept for a
-// resume (.units/).
+// protocol, its plot script and the runner (faults.json) write, the units kept for a
+// resume (.units/) and the traces of chosen trials (traces/).
 OutputKind experiment_output_kind();
 // A sweep's files: sweep.yaml, sweep.csv, checks.csv, sweep.png and point-*/ (experiments).
 OutputKind sweep_output_kind();

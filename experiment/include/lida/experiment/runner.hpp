@@ -55,6 +55,11 @@ struct ExperimentRequest {
   // --log: levels laid over every unit's agent once its configuration is built; they change
   // what the agents print, not effective_config.yaml or any result.
   LogOptions logs;
+  // --trace-trials: the trials whose traces go to DIR/traces/ (lida/experiment/trial_traces.hpp),
+  // chosen before anything runs; --trace-world: with the world's geometry and poses. They change
+  // no other output. Not with mpi.
+  std::vector<std::string> trace_trials;
+  bool trace_world = false;
   // The Python interpreter for plot scripts (empty: $LIDA_PYTHON, else /usr/bin/python3).
   std::string python;
   // Directories searched for plot scripts before the built-in ones (see plot_script_dirs()).

@@ -393,4 +393,43 @@ void Dong2015Protocol::run_unit(std::size_t unit, UnitRunner& runner) {
   }
 }
 
+std::vector<Json> Dong2015Protocol::trial_keys(std::size_t condition, std::size_t unit, Rng rng,
+                                               std::uint64_t experiment_seed) const {
+  const Experiment exp = experiments_.at(condition);
+  std::vector<Json> keys;
+  auto key = [&](const Json& rate, std::size_t sequence, std::size_t trial, double mass, std::int64_t duration) {
+    Json k;
+    k["experiment"] = experiment_name(exp);
+    k["switch_rate"] = rate;
+    k["sequence"] = sequence;
+    k["trial"] = trial;
+    k["object_mass_kg"] = mass;
+    k["duration_ticks"] = duration;
+    keys.push_back(std::move(k));
+  };
+  if (exp == Experiment::kExp1) {
+    const std::vector<std::int64_t> block = shuffled_block(min_duration_, max_duration_, rng);
+    for (std::size_t trial = 0; trial < block.size(); ++trial) key(Json(), unit, trial, exp1_mass_kg_, block[trial]);
+    return keys;
+  }
+  const auto [rate_index, sequence] = exp2_unit(unit, static_cast<std::size_t>(sequences_));
+  const double rate = switch_rates_.at(rate_index);
+  const auto training = static_cast<std::size_t>(training_trials_);
+  Rng stream = sequence_rng(experiment_seed, rate_index, sequence);
+  const std::vector<bool> heavy = object_sequence(training, rate, stream);
+  const std::size_t total = training + static_cast<std::size_t>(washout_trials_) + 1;
+  for (std::size_t trial = 0; trial < total; ++trial) {
+    const bool probe = trial == total - 1;
+    const double mass = trial < training ? (heavy[trial] ? heavy_mass_kg_ : light_mass_kg_)
+                        : probe          ? heavy_mass_kg_
+                                         : washout_mass_kg_;
+    key(Json(rate), sequence, trial, mass, probe ? probe_duration_ : training_duration_);
+  }
+  return keys;
+}
+
+std::vector<std::pair<std::string, std::string>> Dong2015Protocol::trial_key_aliases() const {
+  return {{"rate", "switch_rate"}, {"block", "sequence"}, {"duration", "duration_ticks"}, {"mass", "object_mass_kg"}};
+}
+
 }  // namespace lida::dong2015

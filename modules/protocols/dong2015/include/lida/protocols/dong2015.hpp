@@ -311,6 +311,11 @@ class Dong2015Protocol final : public Protocol {
   std::size_t units(std::size_t condition) const override;
   std::size_t trials_per_unit(std::size_t condition) const override;
   void run_unit(std::size_t unit, UnitRunner& runner) override;
+  // experiment, switch_rate, sequence, trial, object_mass_kg, duration_ticks: the schedule
+  // run_unit follows, drawn from the same streams.
+  std::vector<Json> trial_keys(std::size_t condition, std::size_t unit, Rng rng, std::uint64_t experiment_seed) const override;
+  // rate, block (exp1's sequence), duration, mass.
+  std::vector<std::pair<std::string, std::string>> trial_key_aliases() const override;
   Json write_outputs(const ExperimentData& data, OutputDir& out) override;
   std::string plot_script() const override { return "dong2015.py"; }
 
