@@ -73,7 +73,7 @@ void add_experiment_commands(CLI::App& app, CommandSet& set) {
                 "exit 3 when a check of the protocol failed (the summary's passed is false or a check is a fail)");
   auto* trace_trials = sub->add_option(
       "--trace-trials", o->trace_trials,
-      "write the trace of the trial CONDITION:KEY=VALUE[:KEY=VALUE…] chooses (e.g. exp2:rate=0.1:sequence=0:trial=31) "
+      "write the trace of the trial CONDITION:KEY=VALUE[:KEY=VALUE…] chooses (e.g. exp2:rate=0.1:sequence=0:trial=30) "
       "to DIR/traces/; changes no other output (repeatable; docs/experiments.md)");
   sub->add_flag("--trace-world", o->trace_world, "with --trace-trials: also the world's 3-D geometry and body poses")
       ->needs(trace_trials);
