@@ -380,6 +380,36 @@ TEST_CASE("the youBot scene's traced geometry matches the URDF and the world, it
   for (const Json& b : bodies) CHECK(std::regex_match(b.at("color").get<std::string>(), color));
 }
 
+TEST_CASE("lida run --trace F --trace-world writes the youBot scene's geometry and a pose per tick", "[trace][youbot]") {
+  const std::string file = "/tmp/lida-trace-world-" + std::to_string(::getpid()) + ".jsonl";
+  const Run r = run_lida("run '" LIDA_SOURCE_DIR "/config/agents/lifting.yaml' --ticks 5 --trace '" + file + "' --trace-world");
+  REQUIRE(r.exit_code == 0);
+  std::ifstream in(file);
+  std::map<std::string, int> kinds;
+  std::vector<std::string> order;
+  for (std::string text; std::getline(in, text);) {
+    const Json e = Json::parse(text);
+    ++kinds[e.at("event").get<std::string>()];
+    if (e.at("module") == "world") order.push_back(std::to_string(e.at("tick").get<int>()) + " " + e.at("event").get<std::string>());
+  }
+  std::remove(file.c_str());
+  CHECK(kinds["world_geometry"] == 1);
+  CHECK(kinds["world_pose"] == 6);
+  CHECK(kinds["truth"] == 5);
+  REQUIRE(order.size() == 12);
+  CHECK(order[0] == "0 world_geometry");
+  CHECK(order[1] == "0 world_pose");
+  CHECK(order[2] == "1 truth");
+  CHECK(order[3] == "1 world_pose");
+  CHECK(order[11] == "5 world_pose");
+  // Without --trace-world: the truth alone.
+  const Run plain = run_lida("run '" LIDA_SOURCE_DIR "/config/agents/lifting.yaml' --ticks 5 --trace - ");
+  REQUIRE(plain.exit_code == 0);
+  CHECK(plain.output.find("\"world_pose\"") == std::string::npos);
+  CHECK(plain.output.find("\"world_geometry\"") == std::string::npos);
+  CHECK(plain.output.find("\"truth\"") != std::string::npos);
+}
+
 TEST_CASE("the youBot scene's geometry is traced again after each reset_trial", "[trace][youbot]") {
   lida::Registry reg;
   lida::register_builtins(reg);
