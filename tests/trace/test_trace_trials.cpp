@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -24,9 +25,10 @@ struct Run {
   std::string output;  // standard output and error
 };
 
-Run lida(const std::string& args) {
+// Runs a shell command line.
+Run shell(const std::string& command) {
   Run r;
-  const std::string cmd = std::string("'") + LIDA_BINARY + "' " + args + " 2>&1";
+  const std::string cmd = command + " 2>&1";
   FILE* p = ::popen(cmd.c_str(), "r");
   if (p == nullptr) return r;
   char buf[4096];
@@ -35,6 +37,8 @@ Run lida(const std::string& args) {
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
 }
+
+Run lida(const std::string& args) { return shell(std::string("'") + LIDA_BINARY + "' " + args); }
 
 std::string read_text(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -245,4 +249,28 @@ TEST_CASE("a --trace-trials spec that chooses no single trial is a usage error b
                            "' --no-plots --trace-trials 'eta=1:trial=0'");
   CHECK(wolpert.exit_code == 2);
   CHECK(wolpert.output.find("protocol wolpert1995 does not say which trials it runs before it runs them") != std::string::npos);
+}
+
+TEST_CASE("a resumed run writes the trace of a chosen trial in a unit the interrupted run kept", "[trace][experiment]") {
+  const std::string plain = fresh_dir("resume-plain"), part = fresh_dir("resume-part");
+  const Run a = lida("experiment " + kPaper + " --out '" + plain + "'" + kReduced);
+  REQUIRE(a.exit_code == 0);
+  // Interrupted (SIGINT) once the first unit, exp1's block 0, is kept in .units, with no trace.
+  const std::string run = "'" + std::string(LIDA_BINARY) + "' experiment " + kPaper + " --out '" + part + "'" + kReduced;
+  const Run b = shell("sh -c '" + std::regex_replace(run, std::regex("'"), "'\\''") +
+                     " > /dev/null 2>&1 & pid=$!; while [ ! -e \"" + part +
+                     "/.units/c0-u0.cbor\" ] && kill -0 $pid 2>/dev/null; do sleep 0.01; done; kill -INT $pid; wait $pid; "
+                     "echo exit=$?'");
+  INFO(b.output);
+  REQUIRE(b.output.find("exit=130") != std::string::npos);
+  REQUIRE(fs::exists(part + "/.units/c0-u0.cbor"));
+  const Run c = lida("experiment " + kPaper + " --out '" + part + "' --resume" + kReduced +
+                     " --trace-trials exp1:block=0:duration=23");
+  INFO(c.output);
+  REQUIRE(c.exit_code == 0);
+  CHECK(files_of(part) == files_of(plain));
+  const std::vector<Json> t = lines_of(part + "/traces/exp1-block=0-duration=23.jsonl");
+  REQUIRE(t.size() > 20);
+  CHECK(t[1]["data"]["trial"]["duration_ticks"] == 23);
+  CHECK(t.back()["event"] == "stop");
 }
