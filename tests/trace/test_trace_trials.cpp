@@ -202,6 +202,7 @@ TEST_CASE("lida experiment --trace-trials writes the chosen trials' traces and c
   CHECK(missing.exit_code == 2);
   CHECK(missing.output.find("--trace-trials exp1:block=0:duration=22: the run in " + single +
                             " is complete and --resume runs nothing") != std::string::npos);
+  for (const std::string& d : {plain, traced, single}) fs::remove_all(d);
 }
 
 TEST_CASE("a --trace-trials spec that chooses no single trial is a usage error before anything runs", "[trace][experiment]") {
@@ -273,4 +274,5 @@ TEST_CASE("a resumed run writes the trace of a chosen trial in a unit the interr
   REQUIRE(t.size() > 20);
   CHECK(t[1]["data"]["trial"]["duration_ticks"] == 23);
   CHECK(t.back()["event"] == "stop");
+  for (const std::string& d : {plain, part}) fs::remove_all(d);
 }
