@@ -34,8 +34,8 @@ if(LIDA_BUILD_TESTS)
   enable_testing()
 endif()
 
-foreach(dir framework experiment modules worlds agents cli tests)
-  if(NOT LIDA_BUILD_FRAMEWORK AND dir MATCHES "^(framework|experiment|agents|cli)$")
+foreach(dir framework experiment viewer modules worlds agents cli tests)
+  if(NOT LIDA_BUILD_FRAMEWORK AND dir MATCHES "^(framework|experiment|viewer|agents|cli)$")
     continue()
   endif()
   # Without tests Catch2 is not looked for, so the test folders cannot be configured.

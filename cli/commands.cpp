@@ -5,6 +5,7 @@
 #include "sweep_commands.hpp"
 #include "validate_commands.hpp"
 #include "new_plugin_command.hpp"
+#include "view_commands.hpp"
 #include "bench_paper.hpp"
 #include "option_checks.hpp"
 #include "plugin_path.hpp"
@@ -275,6 +276,7 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
   add_world_commands(app, commands, world_types);
   add_experiment_commands(app, commands);
   add_sweep_commands(app, commands);
+  add_view_commands(app, commands);
 
   try {
     std::vector<std::string> rev(args.rbegin(), args.rend());

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs what lida needs on Debian 12, only what is missing. Idempotent; used by README
-# and CI. Run as root (or with sudo available).
+# Installs what lida needs on Debian 12, only what is missing, and the viewer's JavaScript
+# libraries (npm ci in viewer/). Idempotent; used by README and CI. Run as root (or with sudo
+# available).
 set -euo pipefail
 
 packages=(
@@ -8,6 +9,8 @@ packages=(
   libeigen3-dev libbullet-dev libyaml-cpp-dev libspdlog-dev libfmt-dev catch2 libcli11-dev
   liburdfdom-dev nlohmann-json3-dev
   python3 python3-matplotlib python3-numpy
+  # the viewer page (viewer/, bundled with Node.js at build time) and its tests in a real browser
+  nodejs chromium chromium-driver python3-selenium python3-pytest
 )
 
 missing=()
@@ -18,14 +21,28 @@ for p in "${packages[@]}"; do
   fi
 done
 
+# npm comes with Debian's nodejs as a package of its own, and inside other builds of Node.js.
+if ! command -v npm > /dev/null; then missing+=(npm); fi
+
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#packages[@]} packages present"
-  exit 0
+else
+  echo "setup: installing ${missing[*]}"
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-echo "setup: installing ${missing[*]}"
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# The viewer's JavaScript libraries, exactly as viewer/package-lock.json pins them. Skipped when
+# viewer/node_modules holds that lock's install already (npm ci would delete and fetch them
+# again, which fails offline).
+viewer="$(cd "$(dirname "$0")/.." && pwd)/viewer"
+if cmp -s "$viewer/package-lock.json" "$viewer/node_modules/.lida-installed-lock"; then
+  echo "setup: viewer/node_modules up to date"
+else
+  echo "setup: npm ci in viewer/"
+  (cd "$viewer" && npm ci --no-audit --no-fund --loglevel=error)
+  cp "$viewer/package-lock.json" "$viewer/node_modules/.lida-installed-lock"
+fi
