@@ -135,10 +135,11 @@ TEST_CASE("viewer_page embeds the trace so that no event can end its script elem
   CHECK_THAT(page, Contains(R"(<script type="application/json" id="lida-trace">[{"tick":1,"cycle":1,"module":"m","event":"e","data":{"s":"\u003c/script>\u003c!--"}}]</script>)"));
   CHECK_THAT(page, Contains(R"(<script type="application/json" id="lida-config">{"live":false,"title":"a \u003cb> & \"c\""}</script>)"));
   for (const char* placeholder : {"@TITLE@", "@CONFIG@", "@TRACE@", "@CSS@", "@JS@"}) CHECK(page.find(placeholder) == std::string::npos);
-  // Nothing is fetched: no external script, style sheet or URL.
+  // Nothing is fetched: no script, style sheet or icon from a file or the network.
   CHECK(page.find("<script src") == std::string::npos);
-  CHECK(page.find("<link") == std::string::npos);
-  CHECK(page.find("https://cdn") == std::string::npos);
+  CHECK(page.find("<link rel=\"stylesheet") == std::string::npos);
+  CHECK_THAT(page, Contains("<link rel=\"icon\" href=\"data:,\">"));
+  CHECK(page.find("href=\"http") == std::string::npos);
   o.live = true;
   const std::string live = lida::viewer::viewer_page(o);
   CHECK_THAT(live, Contains(R"(<script type="application/json" id="lida-trace">[]</script>)"));

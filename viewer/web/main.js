@@ -136,17 +136,24 @@ if (!config.live) {
 function startLive() {
   $('live-controls').hidden = false;
   let pending = false;
-  let first = true;
+  let shownMax = 0;
+  let fromHash = hash.tick !== undefined || hash.cycle !== undefined;
+  // The page follows the newest tick while its tick is the newest shown; a tick or cycle
+  // chosen further back stays.
   const schedule = () => {
     if (pending) return;
     pending = true;
     requestAnimationFrame(() => {
       pending = false;
-      const follow = state.tick >= model.maxTick - 1 || first;
+      const follow = state.tick >= shownMax;
+      shownMax = model.maxTick;
       timeline.render();
       plot.render();
-      if (first && model.cycles.length) { first = false; startFromHash(); }
-      if (follow && !state.playing) setTick(model.maxTick); else setTick(state.tick, true);
+      if (fromHash && model.cycles.length) {
+        fromHash = false;
+        startFromHash();
+      } else if (follow && !state.playing) setTick(model.maxTick);
+      else setTick(state.tick, true);
     });
   };
   const source = new EventSource('events');

@@ -93,9 +93,12 @@ export class EstimatePlot {
     });
   }
 
+  // The red line at the tick, and the legend's values there.
   setTick(tick) {
     this.tick = tick;
-    if (this.plot) this.plot.redraw(false, false);
+    if (!this.plot) return;
+    this.plot.redraw(false, false);
+    this.plot.setCursor({left: this.plot.valToPos(tick, 'x'), top: -10});
   }
 
   resize() {
