@@ -68,8 +68,10 @@ export class EstimatePlot {
         {label: 'η', stroke: '#2b8a3e', width: 1.5, scale: 'k'},
       ],
       legend: {live: true},
-      cursor: {drag: {x: false, y: false}},
+      cursor: {y: false, drag: {x: false, y: false}},
       hooks: {
+        // uPlot sets its cursor once it is ready: the tick's values again after that.
+        ready: [() => queueMicrotask(() => self.setTick(self.tick))],
         draw: [(u) => {
           const x = u.valToPos(self.tick, 'x', true);
           const g = u.ctx;
@@ -98,7 +100,7 @@ export class EstimatePlot {
     this.tick = tick;
     if (!this.plot) return;
     this.plot.redraw(false, false);
-    this.plot.setCursor({left: this.plot.valToPos(tick, 'x'), top: -10});
+    this.plot.setCursor({left: this.plot.valToPos(tick, 'x'), top: 10});
   }
 
   resize() {

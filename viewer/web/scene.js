@@ -3,7 +3,8 @@
 
 import {
   AmbientLight, Box3, BoxGeometry, Color, DirectionalLight, GridHelper, Group, HemisphereLight, Mesh,
-  MeshStandardMaterial, PerspectiveCamera, Scene, Vector3, WebGLRenderer,
+  MeshStandardMaterial, PCFSoftShadowMap, PerspectiveCamera, PlaneGeometry, Scene, ShadowMaterial, Vector3,
+  WebGLRenderer,
 } from 'three';
 import {OrbitControls} from 'three/addons/controls/OrbitControls.js';
 import {TraceModel} from './trace.js';
@@ -30,6 +31,9 @@ export class SceneView {
       return false;
     }
     this.renderer.setPixelRatio(window.devicePixelRatio || 1);
+    // Shadows show what is off the table: the lifted object's falls on it.
+    this.renderer.shadowMap.enabled = true;
+    this.renderer.shadowMap.type = PCFSoftShadowMap;
     this.root.prepend(this.renderer.domElement);
     this.scene = new Scene();
     this.scene.background = new Color('#e9edf2');
@@ -38,11 +42,18 @@ export class SceneView {
     this.scene.add(new HemisphereLight('#ffffff', '#8d939c', 1.6));
     this.scene.add(new AmbientLight('#ffffff', 0.4));
     const sun = new DirectionalLight('#ffffff', 1.8);
-    sun.position.set(1.5, -2, 3);
-    this.scene.add(sun);
-    const grid = new GridHelper(2, 20, '#9aa3ad', '#c5ccd4');
-    grid.rotation.x = Math.PI / 2;   // GridHelper lies in x-z; the world's floor is x-y
-    this.scene.add(grid);
+    sun.position.set(0.6, -0.8, 3);
+    sun.castShadow = true;
+    sun.shadow.mapSize.set(2048, 2048);
+    Object.assign(sun.shadow.camera, {left: -1, right: 1, top: 1, bottom: -1, near: 0.5, far: 6});
+    sun.shadow.bias = -0.0005;
+    this.scene.add(sun, sun.target);
+    this.floor = new Mesh(new PlaneGeometry(4, 4), new ShadowMaterial({opacity: 0.18}));
+    this.floor.receiveShadow = true;
+    this.scene.add(this.floor);
+    this.grid = new GridHelper(2, 20, '#9aa3ad', '#c5ccd4');
+    this.grid.rotation.x = Math.PI / 2;   // GridHelper lies in x-z; the world's floor is x-y
+    this.scene.add(this.grid);
     this.world = new Group();
     this.scene.add(this.world);
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
@@ -103,6 +114,8 @@ export class SceneView {
       for (const box of body.boxes || []) {
         const [sx, sy, sz] = box.size;
         const mesh = new Mesh(new BoxGeometry(sx, sy, sz), material.clone());
+        mesh.castShadow = true;
+        mesh.receiveShadow = true;
         if (box.p) mesh.position.set(box.p[0], box.p[1], box.p[2]);
         if (box.q) mesh.quaternion.set(box.q[1], box.q[2], box.q[3], box.q[0]);
         g.add(mesh);
@@ -114,29 +127,36 @@ export class SceneView {
     this.built = geometry;
   }
 
-  // Frames the arm and the object: looks across the line from the arm's base to the object,
-  // from above, at a distance that holds everything but the table.
+  // Frames the arm and the object: looks at the object from in front of it and to the side
+  // (between the fingers, which close across the line from the base), from above, at a
+  // distance that holds everything but the table. The floor's grid goes under the lowest body.
   fit() {
-    const bounds = new Box3();
+    const bounds = new Box3(), all = new Box3();
     let base = null, object = null;
     for (const body of this.built.data.bodies || []) {
       const g = this.bodies.get(body.name);
       if (!g) continue;
+      all.expandByObject(g);
       if (body.kind !== 'table') bounds.expandByObject(g);
       if (body.kind === 'object') object = g.position.clone();
       if (body.kind === 'base' || (!base && body.kind === 'link')) base = g.position.clone();
     }
     if (bounds.isEmpty()) return;
+    this.grid.position.z = all.min.z - 0.001;
+    this.floor.position.z = all.min.z - 0.002;
     const centre = bounds.getCenter(new Vector3());
     const radius = Math.max(0.05, bounds.getSize(new Vector3()).length() / 2);
-    let across = new Vector3(1, -1, 0);
+    let dir = new Vector3(1, -1, 0);
     if (base && object) {
       const d = object.clone().sub(base);
       d.z = 0;
-      if (d.lengthSq() > 1e-8) across = new Vector3(d.y, -d.x, 0).normalize().add(d.normalize().multiplyScalar(-0.35));
+      if (d.lengthSq() > 1e-8) {
+        d.normalize();
+        dir = d.clone().multiplyScalar(0.85).add(new Vector3(d.y, -d.x, 0).multiplyScalar(0.55));
+      }
     }
-    const dir = across.normalize().add(new Vector3(0, 0, 0.55)).normalize();
-    const distance = radius / Math.sin((this.camera.fov * Math.PI) / 360) * 1.05;
+    dir.normalize().add(new Vector3(0, 0, 0.32)).normalize();
+    const distance = radius / Math.sin((this.camera.fov * Math.PI) / 360) * 1.15;
     this.camera.position.copy(centre).addScaledVector(dir, distance);
     this.controls.target.copy(centre);
     this.controls.update();
@@ -148,9 +168,9 @@ export class SceneView {
     const dt = m.tickSeconds();
     const lines = [`${m.agent || 'agent'} · tick ${this.tick}` + (dt ? ` · t = ${(this.tick * dt).toFixed(2)} s` : '')];
     const truth = TraceModel.lastAt(m.truth, this.tick);
-    const est = TraceModel.lastAt(m.estimates, this.tick);
+    const plan = TraceModel.lastAt(m.plans, this.tick);
     const parts = [];
-    if (est && est.plan) parts.push(`plan: ${est.plan}`);
+    if (plan) parts.push(`plan: ${plan.action}${plan.done ? ' (done)' : ''}`);
     if (truth && typeof truth.data['tip.z'] === 'number') parts.push(`tip z = ${truth.data['tip.z'].toFixed(3)} m`);
     if (truth && typeof truth.data['object.z'] === 'number') parts.push(`object z = ${truth.data['object.z'].toFixed(3)} m`);
     if (parts.length) lines.push(parts.join(' · '));

@@ -19,6 +19,7 @@ export class TraceModel {
     this.truth = [];         // world `truth` events: {tick, data}
     this.geometries = [];    // world `world_geometry` events: {tick, data}
     this.poses = [];         // world `world_pose` events: {tick, bodies}
+    this.plans = [];         // `motor_plan` and `motor_plan_done` events: {tick, action, done}
     this.ordered = false;    // whether the lanes follow a summaries event's order
     this.revision = 0;       // bumped by every add()
   }
@@ -70,6 +71,10 @@ export class TraceModel {
         break;
       case 'world_geometry':
         this.geometries.push({tick: e.tick, index, data});
+        break;
+      case 'motor_plan':
+      case 'motor_plan_done':
+        this.plans.push({tick: e.tick, action: data.action || '', done: kind === 'motor_plan_done'});
         break;
       case 'world_pose':
         this.poses.push({tick: e.tick, index, bodies: data.bodies || {}});
