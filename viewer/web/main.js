@@ -120,12 +120,18 @@ function startFromHash() {
 }
 
 if (!config.live) {
+  // The steps of opening, as performance marks (the browser's performance panel shows them).
+  performance.mark('lida:script');
   const events = JSON.parse($('lida-trace').textContent || '[]');
+  performance.mark('lida:parsed');
   for (const e of events) model.add(e);
-  if (config.title) document.title = config.title;
+  performance.mark('lida:indexed');
   timeline.render();
+  performance.mark('lida:timeline');
   plot.render();
+  performance.mark('lida:plot');
   startFromHash();
+  performance.mark('lida:scene');
   ready();
 } else {
   startLive();
