@@ -5,6 +5,7 @@ tests/viewer/screenshots)."""
 
 import json
 import os
+import struct
 import subprocess
 import tempfile
 import time
@@ -46,7 +47,7 @@ def trace(tmp_path_factory):
         f.writelines(line for line in lines if json.loads(line)["event"] != "trace")
     page_v1 = str(d / "lifting-v1.html")
     subprocess.run([LIDA, "view", v1, "--out", page_v1], check=True, capture_output=True)
-    return {"page": page, "page_v1": page_v1, "events": [json.loads(line) for line in lines]}
+    return {"trace": t, "page": page, "page_v1": page_v1, "events": [json.loads(line) for line in lines]}
 
 
 @pytest.fixture
@@ -149,3 +150,18 @@ def test_moving_the_scrubber_moves_the_arm(trace, browser):
     late = at(250, "scene_tick_250.png")
     assert early == again, "the same tick drew two different pictures"
     assert early != late, "the arm did not move between ticks 10 and 250"
+
+
+def test_lida_view_screenshot_draws_the_replay(trace):
+    png = screenshot_path("lida_view_screenshot_tick_270.png")
+    if os.path.exists(png):
+        os.remove(png)
+    r = subprocess.run([LIDA, "view", trace["trace"], "--screenshot", png, "--size", "640x480", "--tick", "270"],
+                       capture_output=True, text=True, env=dict(os.environ, LIDA_CHROMIUM=CHROMIUM))
+    assert (r.returncode, r.stderr) == (0, "")
+    assert r.stdout == f"wrote {png}: the world at tick 270, 640x480 pixels\n"
+    with open(png, "rb") as f:
+        head = f.read(24)
+    assert head[:8] == b"\x89PNG\r\n\x1a\n" and head[12:16] == b"IHDR"
+    assert struct.unpack(">II", head[16:24]) == (640, 480)
+    assert os.path.getsize(png) > 10000   # a drawing, not a blank picture
