@@ -59,12 +59,6 @@ function selectCycle(cycle, moveTick = true) {
   }
 }
 
-function refresh() {
-  timeline.render();
-  plot.render();
-  setTick(state.tick, true);
-}
-
 // Play: advances the tick at the speed chosen, 1× being real time when the trace has the
 // world's time (truth "time"), else 60 ticks a second.
 function frame(now) {

@@ -65,7 +65,10 @@ export class Timeline {
       this.cyclesRow.replaceChildren();
       this.drawnCycles = 0;
     }
-    if (this.drawnCycles > 0) this.cyclesRow.lastChild.remove(), this.drawnCycles--;
+    if (this.drawnCycles > 0) {
+      this.cyclesRow.lastChild.remove();
+      this.drawnCycles--;
+    }
     const frag = document.createDocumentFragment();
     for (let i = this.drawnCycles; i < m.cycles.length; ++i) frag.append(this.cycleElement(m.cycles[i]));
     this.cyclesRow.append(frag);
