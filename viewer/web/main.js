@@ -91,7 +91,8 @@ $('play').addEventListener('click', () => setPlaying(!state.playing));
 $('speed').addEventListener('change', (ev) => { state.speed = Number(ev.target.value); });
 $('scrubber').addEventListener('input', (ev) => setTick(Number(ev.target.value)));
 document.addEventListener('keydown', (ev) => {
-  if (ev.target.tagName === 'INPUT' || ev.target.tagName === 'SELECT') return;
+  // A focused control takes its own keys (the space bar presses a focused button).
+  if (['INPUT', 'SELECT', 'BUTTON', 'TEXTAREA'].includes(ev.target.tagName)) return;
   if (ev.key === ' ') { ev.preventDefault(); setPlaying(!state.playing); }
   if (ev.key === 'ArrowRight') setTick(state.tick + 1);
   if (ev.key === 'ArrowLeft') setTick(state.tick - 1);
