@@ -14,6 +14,7 @@ import pytest
 from selenium import webdriver
 from selenium.webdriver.chrome.service import Service
 from selenium.webdriver.common.by import By
+from selenium.webdriver.support.ui import Select
 
 LIDA = os.environ["LIDA_BINARY"]
 SOURCE = os.environ["LIDA_SOURCE_DIR"]
@@ -150,6 +151,26 @@ def test_moving_the_scrubber_moves_the_arm(trace, browser):
     late = at(250, "scene_tick_250.png")
     assert early == again, "the same tick drew two different pictures"
     assert early != late, "the arm did not move between ticks 10 and 250"
+
+
+def test_play_advances_the_tick_and_pause_stops_it(trace, browser):
+    open_page(browser, trace["page"], "#tick=0")
+    Select(browser.find_element(By.ID, "speed")).select_by_value("2")
+    play = browser.find_element(By.ID, "play")
+    value = lambda: int(browser.find_element(By.ID, "scrubber").get_attribute("value"))
+    # Pressed from a script: WebDriver's own click waits for the busy page, seconds at times.
+    press = lambda: browser.execute_script("arguments[0].click()", play)
+    assert value() == 0
+    press()
+    time.sleep(0.5)
+    press()
+    paused = value()
+    # 2x real time (a tick is 1/60 s): about 60 ticks in 0.5 s; fewer where frames are slow.
+    assert 5 < paused < 420
+    assert play.text.endswith("play")
+    time.sleep(0.3)
+    assert value() == paused
+    assert browser.find_element(By.ID, "tick-label").text.startswith(f"tick {paused} ")
 
 
 def test_lida_view_screenshot_draws_the_replay(trace):
