@@ -3,7 +3,7 @@
 
 import {
   AmbientLight, Box3, BoxGeometry, Color, DirectionalLight, GridHelper, Group, HemisphereLight, Mesh,
-  MeshStandardMaterial, PCFSoftShadowMap, PerspectiveCamera, PlaneGeometry, Scene, ShadowMaterial, Vector3,
+  MeshStandardMaterial, PCFShadowMap, PerspectiveCamera, PlaneGeometry, Scene, ShadowMaterial, Vector3,
   WebGLRenderer,
 } from 'three';
 import {OrbitControls} from 'three/addons/controls/OrbitControls.js';
@@ -33,7 +33,7 @@ export class SceneView {
     this.renderer.setPixelRatio(window.devicePixelRatio || 1);
     // Shadows show what is off the table: the lifted object's falls on it.
     this.renderer.shadowMap.enabled = true;
-    this.renderer.shadowMap.type = PCFSoftShadowMap;
+    this.renderer.shadowMap.type = PCFShadowMap;
     this.root.prepend(this.renderer.domElement);
     this.scene = new Scene();
     this.scene.background = new Color('#e9edf2');
