@@ -8,6 +8,7 @@
 #include "bench_paper.hpp"
 #include "option_checks.hpp"
 #include "plugin_path.hpp"
+#include "line_editor.hpp"
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -102,8 +103,12 @@ int cmd_run(const RunOptions& o, std::istream& in, std::ostream& out, std::ostre
   bool quit = false;
   agent.start();
   if (o.step) {
-    Stepper stepper(agent, in, out, ticks);
-    quit = stepper.run();
+    // A terminal gets line editing; other input is echoed, so a piped session reads like a typed one.
+    const bool terminal = &in == &std::cin && ::isatty(STDIN_FILENO);
+    auto stepper = terminal ? std::make_unique<Stepper>(agent, terminal_line_reader(), out, ticks)
+                            : std::make_unique<Stepper>(agent, in, out, ticks, true);
+    stepper->set_stop([] { return g_interrupted.load(); });
+    quit = stepper->run();
   } else {
     agent.run_until([] { return g_interrupted.load(); }, ticks);
   }

@@ -9,6 +9,9 @@ if(LIDA_BUILD_FRAMEWORK)
   find_package(fmt REQUIRED)
   find_package(CLI11 REQUIRED)
   find_package(nlohmann_json 3 REQUIRED)
+  # libedit (BSD licence; GNU readline's GPL does not fit lida's MIT licence): line editing
+  # and history at the step prompt.
+  pkg_check_modules(LIBEDIT REQUIRED IMPORTED_TARGET libedit)
 endif()
 if(LIDA_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)

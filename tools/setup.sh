@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libbullet-dev libyaml-cpp-dev libspdlog-dev libfmt-dev catch2 libcli11-dev
   liburdfdom-dev nlohmann-json3-dev
   python3 python3-matplotlib python3-numpy
+  libedit-dev  # the step prompt's line editing (BSD licence)
 )
 
 missing=()

@@ -1,6 +1,7 @@
 #include "lida/global_workspace.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <sstream>
 
 #include <lida/plugin.hpp>
@@ -50,6 +51,8 @@ void GlobalWorkspaceModule::start() { ctx().spawn(std::make_unique<TriggerTask>(
 
 void GlobalWorkspaceModule::reset() {
   coalitions_.clear();
+  last_winner_ = Coalition{};
+  last_winner_tick_ = 0;
   last_coalition_ = last_broadcast_ = broadcasts_ = 0;
   next_id_ = 1;
 }
@@ -105,12 +108,30 @@ void GlobalWorkspaceModule::broadcast(const std::string& trigger) {
     ctx().log().debug("broadcast #{} ({} trigger): winner from {} with activation {:.4f}: {}", broadcasts_, trigger,
                       w.codelet, w.activation, w.content.summary());
   for (BroadcastListener* l : listeners_) l->receive_broadcast(w);
+  last_winner_ = std::move(w);
+  last_winner_tick_ = ctx().tick();
 }
 
 std::string GlobalWorkspaceModule::summary() const {
+  // The coalitions waiting, strongest first, then the last winner: one line each.
+  std::vector<const Coalition*> order;
+  for (const auto& c : coalitions_) order.push_back(&c);
+  std::stable_sort(order.begin(), order.end(), [](const Coalition* a, const Coalition* b) { return a->activation > b->activation; });
+  const auto act = [](double a) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.4f", a);
+    return std::string(buf);
+  };
   std::ostringstream os;
-  os << coalitions_.size() << " coalitions, " << broadcasts_ << " broadcasts";
-  for (const auto& c : coalitions_) os << "; [" << c.codelet << " " << c.activation << ": " << c.content.summary() << "]";
+  os << coalitions_.size() << (coalitions_.size() == 1 ? " coalition, " : " coalitions, ") << broadcasts_
+     << (broadcasts_ == 1 ? " broadcast" : " broadcasts");
+  for (const Coalition* c : order)
+    os << "\n  coalition " << c->codelet << " (activation " << act(c->activation) << "): " << c->content.summary();
+  if (broadcasts_ == 0)
+    os << "\n  no winner yet";
+  else
+    os << "\n  last winner: " << last_winner_.codelet << " (activation " << act(last_winner_.activation) << ", broadcast #"
+       << broadcasts_ << " at tick " << last_winner_tick_ << "): " << last_winner_.content.summary();
   return os.str();
 }
 

@@ -1,7 +1,7 @@
 if(NOT TARGET lida_framework)
   return()
 endif()
-add_executable(lida_demo_tests test_demo_agent.cpp)
+add_executable(lida_demo_tests test_demo_agent.cpp test_stepper.cpp)
 target_link_libraries(lida_demo_tests PRIVATE lida_builtins lida_catch_main)
 target_compile_definitions(lida_demo_tests PRIVATE LIDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" LIDA_BINARY="$<TARGET_FILE:lida>")
 add_dependencies(lida_demo_tests lida)

@@ -250,8 +250,12 @@ TEST_CASE("stepping is driven through a pipe: cycle, tick, print, continue", "[c
   auto r = run_lida("run config/agents/plugin_demo.yaml --ticks 100 --step", "\n\nt\nt 4\np pilot\np nobody\np world\nc\n");
   INFO(r.out);
   REQUIRE(r.exit_code == 0);
-  CHECK_THAT(r.out, Contains("lida[tick 0 cycle 0]> lida[tick 10 cycle 1]> lida[tick 20 cycle 2]> lida[tick 21 cycle 2]> "
-                             "lida[tick 25 cycle 2]> pilot: intent velocity="));
+  // Piped commands are echoed after their prompt; Enter prints a digest of the cycle it ran.
+  CHECK_THAT(r.out, Contains("lida[tick 0 cycle 0]> \nticks 1 to 10, cycle 1:\n"
+                             "  cycle event [decision, tick 10]: offset=0.8411 velocity=0.6729 decisions=1\n"
+                             "lida[tick 10 cycle 1]> \nticks 11 to 20, cycle 2:\n"));
+  CHECK_THAT(r.out, Contains("lida[tick 20 cycle 2]> t\nlida[tick 21 cycle 2]> t 4\n"
+                             "lida[tick 25 cycle 2]> p pilot\npilot: intent velocity="));
   CHECK_THAT(r.out, Contains("no module 'nobody'; modules: senses pilot motor world"));
   CHECK_THAT(r.out, Contains("world: cart at "));
   CHECK_THAT(r.out, Contains("done at tick 100 cycle 10"));

@@ -37,6 +37,8 @@ class GlobalWorkspaceModule final : public Module, public GlobalWorkspace {
   std::int64_t no_coalition_ = 50, no_broadcast_ = 100, refractory_ = 40, period_ = 1;
   std::int64_t last_coalition_ = 0, last_broadcast_ = 0, broadcasts_ = 0;
   std::uint64_t next_id_ = 1;
+  Coalition last_winner_;  // the last broadcast's, for summary()
+  std::int64_t last_winner_tick_ = 0;
 };
 
 }  // namespace lida
