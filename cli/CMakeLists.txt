@@ -37,12 +37,15 @@ file(WRITE ${template_src}.new "#include \"plugin_template.hpp\"\n\nnamespace li
 configure_file(${template_src}.new ${template_src} COPYONLY)
 
 add_library(lida_cli_lib STATIC commands.cpp bench_tick.cpp bench_paper.cpp world_commands.cpp experiment_commands.cpp sweep_commands.cpp run_options.cpp
-            option_checks.cpp plugin_path.cpp validate_commands.cpp new_plugin_command.cpp view_commands.cpp line_editor.cpp
+            option_checks.cpp plugin_path.cpp validate_commands.cpp new_plugin_command.cpp view_commands.cpp line_editor.cpp live_view.cpp
             ${template_src})
 target_include_directories(lida_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lida_cli_lib PUBLIC lida_builtins lida::experiment lida::viewer CLI11::CLI11)
 # The step prompt's line editing on a terminal (line_editor.cpp).
 target_link_libraries(lida_cli_lib PRIVATE PkgConfig::LIBEDIT)
+# The live view's HTTP server (live_view.cpp): cpp-httplib, Debian's build (a shared library
+# with its header; its compile definitions come with the pkg-config target).
+target_link_libraries(lida_cli_lib PRIVATE PkgConfig::HTTPLIB)
 lida_target_defaults(lida_cli_lib)
 
 add_executable(lida main.cpp)

@@ -10,6 +10,7 @@
 #include "option_checks.hpp"
 #include "plugin_path.hpp"
 #include "line_editor.hpp"
+#include "live_view.hpp"
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -30,6 +31,7 @@
 #include <lida/plugin.hpp>
 #include <lida/stepper.hpp>
 #include <lida/version.hpp>
+#include <lida/viewer/page.hpp>
 
 namespace lida::cli {
 namespace {
@@ -49,6 +51,9 @@ struct RunOptions {
   std::vector<std::string> logs;
   std::string trace;
   bool step = false;
+  bool view = false;
+  int port = 8765;
+  std::string bind;
   bool print_config = false;
   double real_time = -1.0;
 };
@@ -97,10 +102,28 @@ int cmd_run(const RunOptions& o, std::istream& in, std::ostream& out, std::ostre
     agent.add_sink(trace.get());
   }
   const std::int64_t ticks = o.ticks >= 0 ? o.ticks : cfg.ticks.count;
+  std::unique_ptr<LiveView> view;
+  if (o.view) {
+    LiveViewOptions vo;
+    if (!o.bind.empty()) vo.bind = o.bind;
+    vo.port = o.port;
+    viewer::PageOptions page;
+    page.title = "lida: " + cfg.name + " (live)";
+    page.live = true;
+    view = std::make_unique<LiveView>(vo, viewer::viewer_page(page));
+    agent.add_sink(view.get());
+    const std::string url = view->start();
+    if (!is_loopback(vo.bind))
+      err << "lida: warning: --bind " << vo.bind
+          << ": the live view, which controls the run, is reachable from other machines\n";
+    err << "view: " << url << std::endl;
+  }
   g_interrupted = false;
   g_signal = 0;
   auto previous_int = std::signal(SIGINT, on_stop_signal);
   auto previous_term = std::signal(SIGTERM, on_stop_signal);
+  // A page that closes while its events are written must not end the run by SIGPIPE.
+  auto previous_pipe = view ? std::signal(SIGPIPE, SIG_IGN) : SIG_DFL;
   bool quit = false;
   agent.start();
   if (o.step) {
@@ -110,12 +133,20 @@ int cmd_run(const RunOptions& o, std::istream& in, std::ostream& out, std::ostre
                             : std::make_unique<Stepper>(agent, in, out, ticks, true);
     stepper->set_stop([] { return g_interrupted.load(); });
     quit = stepper->run();
+  } else if (view) {
+    StepControl control(agent, ticks);
+    view->drive(control, [] { return g_interrupted.load(); });
   } else {
     agent.run_until([] { return g_interrupted.load(); }, ticks);
   }
   agent.stop();
+  if (view) {
+    view->end(agent.current_tick(), agent.current_cycle());
+    agent.remove_sink(view.get());
+  }
   std::signal(SIGINT, previous_int);
   std::signal(SIGTERM, previous_term);
+  if (view) std::signal(SIGPIPE, previous_pipe);
   if (trace) {
     agent.remove_sink(trace.get());
     trace->close();
@@ -219,7 +250,14 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
   run->add_option("--set", ro.sets, "override a parameter: key.path=value (repeatable)");
   run->add_option("--log", ro.logs, "log level, or lida.<module>=LEVEL (repeatable)")->check(log_option());
   run->add_option("--trace", ro.trace, "write events as JSON lines to this file (- for standard output)");
-  run->add_flag("--step", ro.step, "step through cognitive cycles interactively (stdin)");
+  auto* step_flag = run->add_flag("--step", ro.step, "step through cognitive cycles interactively (stdin)");
+  auto* view_flag = run->add_flag("--view", ro.view, "serve the live viewer page and step the run from it (docs/viewer.md)")
+                        ->excludes(step_flag);
+  run->add_option("--port", ro.port, "the live view's port (default 8765; 0: any free port)")
+      ->check(integer_in(0, 65535))
+      ->needs(view_flag);
+  run->add_option("--bind", ro.bind, "the live view's address (default 127.0.0.1; another is reachable from other machines)")
+      ->needs(view_flag);
   run->add_flag("--print-config", ro.print_config, "print the effective configuration and exit");
   run->add_option("--real-time", ro.real_time, "pace ticks to wall time: factor × ticks.duration_s per tick (0 = off)")
       ->check(finite_number_from(0.0));

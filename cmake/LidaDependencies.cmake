@@ -12,6 +12,9 @@ if(LIDA_BUILD_FRAMEWORK)
   # libedit (BSD licence; GNU readline's GPL does not fit lida's MIT licence): line editing
   # and history at the step prompt.
   pkg_check_modules(LIBEDIT REQUIRED IMPORTED_TARGET libedit)
+  # cpp-httplib (MIT; maintained; SSE through its chunked content provider): the live view's
+  # HTTP server (lida run --view).
+  pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 endif()
 if(LIDA_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)

@@ -12,6 +12,7 @@ packages=(
   libedit-dev  # the step prompt's line editing (BSD licence)
   # the viewer page (viewer/, bundled with Node.js at build time) and its tests in a real browser
   nodejs chromium chromium-driver python3-selenium python3-pytest
+  libcpp-httplib-dev  # the live view's HTTP server (lida run --view)
 )
 
 missing=()
