@@ -174,7 +174,7 @@ std::string LiveView::start() {
         [this](bool) {
           {
             std::lock_guard lock(mutex_);
-            --pages_open_;
+            if (--pages_open_ == 0) last_close_ = std::chrono::steady_clock::now();
           }
           changed_.notify_all();
         });
@@ -241,7 +241,10 @@ void LiveView::drive(StepControl& control, const std::function<bool()>& interrup
     Command command = Command::kContinue;
     {
       std::unique_lock lock(mutex_);
-      const auto all_closed = [&] { return pages_seen_ > 0 && pages_open_ == 0; };
+      // Every page gone for a second: a page being reloaded is not gone.
+      const auto all_closed = [&] {
+        return pages_seen_ > 0 && pages_open_ == 0 && std::chrono::steady_clock::now() - last_close_ >= 1s;
+      };
       changed_.wait_for(lock, 100ms, [&] { return !commands_.empty() || all_closed() || shutting_down_; });
       if (!commands_.empty()) {
         std::tie(id, command) = commands_.front();

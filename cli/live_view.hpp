@@ -1,5 +1,6 @@
 #pragma once
 
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -87,6 +88,7 @@ class LiveView final : public EventSink {
   std::uint64_t next_command_ = 1, started_command_ = 0, finished_command_ = 0;
   bool pause_ = false;
   int pages_open_ = 0, pages_seen_ = 0;
+  std::chrono::steady_clock::time_point last_close_;  // when the last open page closed
   bool shutting_down_ = false;
 };
 

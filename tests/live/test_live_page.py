@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """The live page in a real browser (headless Chromium through Selenium) against
 `lida run AGENT --view`: pressing #btn-cycle advances the run by exactly one cognitive cycle
-(#live-state's data-cycle), and closing the page lets the run end normally (exit 0).
+(#live-state's data-cycle), reloading the page leaves the run waiting, and closing the page
+lets the run end normally (exit 0).
 
 Usage: test_live_page.py LIDA AGENT.yaml. Exits 77 (skipped) when Selenium, Chromium or
 chromedriver is not installed. Screenshots go to $LIDA_SCREENSHOT_DIR when it is set.
@@ -96,6 +97,15 @@ def main():
             state = live_state(driver)
             if state != {"tick": str(tick), "cycle": str(cycle), "waiting": "true", "ended": "false"}:
                 fail(f"after {cycle} presses of #btn-cycle: {state}")
+            if cycle == 1:
+                # Reloading the page is not closing it: the run still waits, at the same tick.
+                driver.refresh()
+                wait.until(lambda d: d.execute_script("return document.body.dataset.ready") == "true")
+                wait.until(lambda d: live_state(d)["waiting"] == "true")
+                time.sleep(1.5)
+                state = live_state(driver)
+                if state != {"tick": "2", "cycle": "1", "waiting": "true", "ended": "false"}:
+                    fail(f"after a reload: {state}")
         wait.until(lambda d: len(d.find_elements(By.CSS_SELECTOR, "#timeline .cycle")) == 2)
         screenshot(driver, "live_after_two_cycles.png")
         errors = [e for e in driver.get_log("browser") if e.get("level") == "SEVERE"]
