@@ -50,6 +50,7 @@ struct RunOptions {
   std::vector<std::string> sets;
   std::vector<std::string> logs;
   std::string trace;
+  bool trace_world = false;
   bool step = false;
   bool view = false;
   int port = 8765;
@@ -83,6 +84,11 @@ Registry make_registry() {
 }
 
 int cmd_run(const RunOptions& o, std::istream& in, std::ostream& out, std::ostream& err) {
+  // The world's geometry and poses go to a trace file or to the live page.
+  if (o.trace_world && o.trace.empty() && !o.view) {
+    err << "--trace-world requires --trace or --view\nRun with --help for more information.\n";
+    return 2;
+  }
   Registry reg = make_registry();
   AgentConfig cfg = load_agent_config(o.agent, overrides_from(o), reg);
   parse_log_options(o.logs).apply_to(cfg.logging.levels);
@@ -101,6 +107,7 @@ int cmd_run(const RunOptions& o, std::istream& in, std::ostream& out, std::ostre
     trace = trace_out ? std::make_unique<TraceWriter>(out) : std::make_unique<TraceWriter>(o.trace);
     agent.add_sink(trace.get());
   }
+  agent.set_trace_world(o.trace_world);
   const std::int64_t ticks = o.ticks >= 0 ? o.ticks : cfg.ticks.count;
   std::unique_ptr<LiveView> view;
   if (o.view) {
@@ -250,8 +257,10 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
   run->add_option("--set", ro.sets, "override a parameter: key.path=value (repeatable)");
   run->add_option("--log", ro.logs, "log level, or lida.<module>=LEVEL (repeatable)")->check(log_option());
   run->add_option("--trace", ro.trace, "write events as JSON lines to this file (- for standard output)");
+  run->add_flag("--trace-world", ro.trace_world,
+                "also trace the world's 3-D geometry and every tick's body poses (with --trace or --view)");
   auto* step_flag = run->add_flag("--step", ro.step, "step through cognitive cycles interactively (stdin)");
-  auto* view_flag = run->add_flag("--view", ro.view, "serve the live viewer page and step the run from it (docs/viewer.md)")
+  auto* view_flag = run->add_flag("--view", ro.view, "serve the live viewer page and step the run from it (docs/viewer_live.md)")
                         ->excludes(step_flag);
   run->add_option("--port", ro.port, "the live view's port (default 8765; 0: any free port)")
       ->check(integer_in(0, 65535))

@@ -85,6 +85,9 @@ void format_value(const Json& v, std::string& out) {
       format_value(x, out);
     }
     out += '}';
+  } else if (v.is_array() && !v.empty() && v[0].is_object()) {
+    // A list of records (the coalitions of a broadcast): how many, to keep the line short.
+    out += "[" + std::to_string(v.size()) + (v.size() == 1 ? " object]" : " objects]");
   } else if (v.is_array()) {
     out += '[';
     for (std::size_t i = 0; i < v.size(); ++i) {
@@ -197,7 +200,7 @@ std::int64_t StepControl::run(const std::function<bool()>& until, std::int64_t m
     auto b = std::find_if(breakpoints_.begin(), breakpoints_.end(), [&](const Breakpoint& x) { return x.id == hit_; });
     out << "breakpoint " << hit_ << " (" << (b == breakpoints_.end() ? hit_event_.kind : b->text()) << ") hit at tick "
         << hit_event_.tick << " cycle " << hit_event_.cycle << ": " << hit_event_.module << " " << hit_event_.kind << " "
-        << format_data(hit_event_.data) << "\n";
+        << format_data(hit_event_.data, 130) << "\n";
   }
   return ran;
 }
@@ -218,7 +221,7 @@ void StepControl::digest(std::int64_t from_tick, std::ostream& out) const {
     any = true;
     out << "  " << label << " [" << kind << ", tick " << last->tick;
     if (count > 1) out << ", last of " << count;
-    out << "]: " << format_data(last->data, 90) << "\n";
+    out << "]: " << format_data(last->data, 110) << "\n";
   }
   if (!any) {
     out << "  none of these events in these ticks:";

@@ -44,12 +44,12 @@ TEST_CASE("the step prompt echoes piped commands and prints a digest of each cyc
   CHECK(s.out == std::string(kBanner) +
                      "lida[tick 0 cycle 0]> \n"
                      "ticks 1 to 2, cycle 1:\n"
-                     "  winner [broadcast, tick 2]: trigger=individual codelet=notice-object activation=0.4 content={object-wanted=1}\n"
+                     "  winner [broadcast, tick 2]: trigger=individual codelet=notice-object activation=0.4 content={object-wanted=1} coalitions=[1 object]\n"
                      "  behaviour selected [action_selected, tick 2]: scheme=reach-for-object action=reach activation=0.9 threshold=0.5\n"
                      "  motor plan [motor_plan, tick 2]: action=reach scheme=reach-for-object template=reach arguments={}\n"
                      "lida[tick 2 cycle 1]> \n"
                      "ticks 3 to 32, cycle 2:\n"
-                     "  winner [broadcast, tick 32]: trigger=individual codelet=notice-object activation=0.4 content={object-wanted=1}\n"
+                     "  winner [broadcast, tick 32]: trigger=individual codelet=notice-object activation=0.4 content={object-wanted=1} coalitions=[1 object]\n"
                      "  behaviour selected [action_selected, tick 32]: scheme=reach-for-object action=reach activation=0.9 threshold=0.5\n"
                      "  motor plan [motor_plan, tick 32]: action=reach scheme=reach-for-object template=reach arguments={} replaced=reach\n"
                      "lida[tick 32 cycle 2]> p global_workspace\n"
@@ -109,7 +109,7 @@ TEST_CASE("breakpoints stop a run after the tick of their event and are listed a
             "b: expected key=value after the event kind, got 'codelet'\n"
             "lida[tick 32 cycle 2]> c\n"
             "breakpoint 1 (broadcast codelet=notice-contact) hit at tick 72 cycle 4: global_workspace broadcast "
-            "trigger=individual codelet=notice-contact activation=0.4 content={object-graspable=1}\n"
+            "trigger=individual codelet=notice-contact activation=0.4 content={object-graspable=1} coalitions=[1 object]\n"
             "lida[tick 72 cycle 4]> q\n"
             "quit at tick 72\n");
 }
@@ -125,7 +125,7 @@ TEST_CASE("a breakpoint's number matches however it is written, and a dotted key
                      "breakpoint 2: broadcast content.object-graspable=2\n"
                      "lida[tick 0 cycle 0]> c\n"
                      "breakpoint 1 (broadcast content.object-graspable=1) hit at tick 72 cycle 4: global_workspace "
-                     "broadcast trigger=individual codelet=notice-contact activation=0.4 content={object-graspable=1}\n"
+                     "broadcast trigger=individual codelet=notice-contact activation=0.4 content={object-graspable=1} coalitions=[1 object]\n"
                      "lida[tick 72 cycle 4]> \n"
                      "(end of input: continuing)\n"
                      "done at tick 100 cycle 4\n");
@@ -182,6 +182,8 @@ TEST_CASE("the digest renders event data on one line, numbers to 4 digits, cut t
   d["ok"] = true;
   d["nodes"] = {{"a", 1.0}, {"b", 0.25}};
   d["list"] = {1, 2.5, "x"};
-  CHECK(lida::StepControl::format_data(d) == "tip_z=0.1202 lift_ticks=-1 plan=\"\" ok=true nodes={a=1, b=0.25} list=[1, 2.5, x]");
+  d["records"] = lida::Json::array({{{"a", 1}}, {{"a", 2}}});
+  CHECK(lida::StepControl::format_data(d) ==
+        "tip_z=0.1202 lift_ticks=-1 plan=\"\" ok=true nodes={a=1, b=0.25} list=[1, 2.5, x] records=[2 objects]");
   CHECK(lida::StepControl::format_data(d, 20) == "tip_z=0.1202 lift...");
 }

@@ -74,7 +74,8 @@ class StepControl final : public EventSink {
   // (and, first, the agent's ticks.cycle_event when it is none of them).
   static const std::vector<std::pair<std::string, std::string>>& digest_kinds();
   // A one-line rendering of an event's data: `key=value` pairs, numbers to 4 significant
-  // digits, objects as {key=value, …}, at most `width` characters.
+  // digits, objects as {key=value, …}, a list of objects as its length ([3 objects]), at most
+  // `width` characters.
   static std::string format_data(const Json& data, std::size_t width = 100);
 
  private:
