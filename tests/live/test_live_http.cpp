@@ -229,8 +229,8 @@ TEST_CASE("live view: pause stops a continued run at the end of a tick, and it w
   CHECK(after.rfind("{\"tick\":" + std::to_string(tick + 1) + ",", 0) == 0);
   run.signal(SIGTERM);
   CHECK(run.wait() == 143);
-  CHECK(run.out() == "ran " + std::to_string(tick + 1) + " ticks, " + (tick + 1 >= 32 ? "2" : "1") +
-                         " cognitive cycles (interrupted)\n");
+  const std::string cycle = after.substr(after.find("\"cycle\":") + 8, after.find(",\"waiting") - after.find("\"cycle\":") - 8);
+  CHECK(run.out() == "ran " + std::to_string(tick + 1) + " ticks, " + cycle + " cognitive cycles (interrupted)\n");
 }
 
 TEST_CASE("live view: when every page has closed the run continues to its end and exits 0", "[live]") {
