@@ -13,6 +13,8 @@ packages=(
   pybind11-dev python3-dev python3-pytest python3-pandas python3-scipy
   # the viewer page (viewer/, bundled with Node.js at build time) and its tests in a real browser
   nodejs chromium chromium-driver python3-selenium
+  libedit-dev  # the step prompt's line editing (BSD licence)
+  libcpp-httplib-dev  # the live view's HTTP server (lida run --view)
 )
 
 missing=()
