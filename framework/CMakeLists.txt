@@ -5,6 +5,7 @@ add_library(lida_framework SHARED
   src/error.cpp
   src/events.cpp
   src/fields.cpp
+  src/learning.cpp
   src/files.cpp
   src/format.cpp
   src/logging.cpp

@@ -33,6 +33,7 @@ set_target_properties(newplugin_sample PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${lid
 add_executable(lida_framework_tests
   test_scheduler.cpp
   test_activation.cpp
+  test_learning.cpp
   test_config.cpp
   test_agent.cpp
   test_lifecycle.cpp
