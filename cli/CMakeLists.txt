@@ -23,7 +23,7 @@ add_library(lida_cli_lib STATIC commands.cpp bench_tick.cpp bench_paper.cpp worl
             option_checks.cpp plugin_path.cpp validate_commands.cpp new_plugin_command.cpp view_commands.cpp line_editor.cpp live_view.cpp
             ${template_src})
 target_include_directories(lida_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(lida_cli_lib PUBLIC lida_builtins lida::experiment lida::viewer CLI11::CLI11)
+target_link_libraries(lida_cli_lib PUBLIC lida_builtins lida::experiment lida::viewer lida::sdm CLI11::CLI11)
 # The step prompt's line editing on a terminal (line_editor.cpp).
 target_link_libraries(lida_cli_lib PRIVATE PkgConfig::LIBEDIT)
 # The live view's HTTP server (live_view.cpp): cpp-httplib, Debian's build (a shared library

@@ -290,6 +290,13 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
   btick->add_option("--tasks", btasks, "number of tasks")->check(integer_in(1, 1000000));
   btick->add_option("--ticks", bticks, "number of ticks")->check(integer_in(1));
 
+  std::int64_t sdm_locations = 10000, sdm_bits = 1000, sdm_ops = 2000;
+  auto* bsdm = bench->add_subcommand(
+      "sdm", "Sparse distributed memory: K writes then K reads (radius 0.451 × bits, as Java LIDA's TEM)");
+  bsdm->add_option("--locations", sdm_locations, "hard locations (default 10000)")->check(integer_in(1, 10000000));
+  bsdm->add_option("--bits", sdm_bits, "address and word length in bits (default 1000)")->check(integer_in(1, 100000));
+  bsdm->add_option("--ops", sdm_ops, "writes, and as many reads (default 2000)")->check(integer_in(1, 100000000));
+
   PaperBenchRequest bpaper;
   auto* bpaper_cmd = bench->add_subcommand(
       "paper", "Agent overhead: the same trials through the full agent and as bare physics replaying its motor commands");
@@ -307,6 +314,13 @@ int run_cli(const std::vector<std::string>& args, std::istream& in, std::ostream
     const TickBenchResult r = bench_tick(btasks, bticks);
     o << "ticks_per_s=" << static_cast<std::int64_t>(r.ticks_per_s()) << " task_runs=" << r.task_runs << " tasks=" << r.tasks
       << " ticks=" << r.ticks << " seconds=" << r.seconds << "\n";
+    return 0;
+  });
+  commands.add(bsdm, [&](std::istream&, std::ostream& o, std::ostream&) {
+    const SdmBenchResult r = bench_sdm(sdm_locations, sdm_bits, sdm_ops);
+    o << "writes_per_s=" << static_cast<std::int64_t>(r.writes_per_s()) << " reads_per_s="
+      << static_cast<std::int64_t>(r.reads_per_s()) << " locations=" << r.locations << " bits=" << r.bits
+      << " ops=" << r.ops << " mean_active=" << r.mean_active << "\n";
     return 0;
   });
   commands.add(bpaper_cmd, [&](std::istream&, std::ostream& o, std::ostream&) {

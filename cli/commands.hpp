@@ -23,4 +23,17 @@ struct TickBenchResult {
 // a counter. The workload the Java LIDA Framework's TaskManager was measured on.
 TickBenchResult bench_tick(std::int64_t tasks, std::int64_t ticks);
 
+struct SdmBenchResult {
+  std::int64_t locations = 0, bits = 0, ops = 0;
+  double write_seconds = 0.0, read_seconds = 0.0;
+  double mean_active = 0.0;  // active locations per write
+  double writes_per_s() const { return write_seconds > 0 ? static_cast<double>(ops) / write_seconds : 0.0; }
+  double reads_per_s() const { return read_seconds > 0 ? static_cast<double>(ops) / read_seconds : 0.0; }
+};
+
+// A sparse distributed memory of `locations` hard locations with `bits`-bit addresses and
+// words, and an activation radius of 0.451 × bits (Java LIDA's TEM: 451 of 1000): K
+// auto-associative writes of random words, then K reads at random addresses.
+SdmBenchResult bench_sdm(std::int64_t locations, std::int64_t bits, std::int64_t ops);
+
 }  // namespace lida::cli
