@@ -1,7 +1,7 @@
 # Sparse distributed memory (Kanerva 1988): bit vectors, hard locations, read, write and
 # iterated read. A library of its own, below everything: it includes no other project header
 # (cmake/layers.txt, rule sdm_alone) and links nothing but the standard library.
-add_library(lida_sdm STATIC src/sdm.cpp)
+add_library(lida_sdm STATIC src/sdm.cpp src/label_codec.cpp)
 add_library(lida::sdm ALIAS lida_sdm)
 target_include_directories(lida_sdm PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

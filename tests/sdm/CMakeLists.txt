@@ -1,5 +1,5 @@
 # The sparse distributed memory library on its own: no framework, no module.
-add_executable(lida_sdm_tests test_sdm.cpp)
+add_executable(lida_sdm_tests test_sdm.cpp test_label_codec.cpp)
 target_link_libraries(lida_sdm_tests PRIVATE lida::sdm lida_catch_main)
 lida_target_defaults(lida_sdm_tests)
 catch_discover_tests(lida_sdm_tests TEST_PREFIX "sdm.")
