@@ -15,3 +15,10 @@ if(TARGET lida_mod_youbot_world AND TARGET lida_mod_lift_sms)
   lida_target_defaults(lida_lifting_cycle_tests)
   catch_discover_tests(lida_lifting_cycle_tests TEST_PREFIX "cognition: ")
 endif()
+
+# The optional parts of attention, procedural memory and action selection: stochastic
+# selection, neighbourhood and default codelets, base-level learning of codelets and schemes.
+add_executable(lida_selection_tests test_selection.cpp)
+target_link_libraries(lida_selection_tests PRIVATE lida_builtins lida_catch_main)
+lida_target_defaults(lida_selection_tests)
+catch_discover_tests(lida_selection_tests TEST_PREFIX "cognition: ")
