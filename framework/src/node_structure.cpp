@@ -105,6 +105,44 @@ std::size_t NodeStructure::decay(std::int64_t ticks) {
   return gone.size();
 }
 
+NodeStructure NodeStructure::neighbourhood(const std::vector<std::string>& origins, int depth,
+                                          double min_activation) const {
+  // Breadth-first over node indices; `taken` marks what the result holds.
+  std::vector<bool> taken(nodes_.size(), false);
+  std::vector<std::size_t> frontier;
+  for (const auto& o : origins) {
+    auto it = index_.find(o);
+    if (it != index_.end() && !taken[it->second]) {
+      taken[it->second] = true;
+      frontier.push_back(it->second);
+    }
+  }
+  for (int d = 0; d < depth && !frontier.empty(); ++d) {
+    std::vector<std::size_t> next;
+    for (std::size_t i : frontier) {
+      const std::string& label = nodes_[i].label;
+      for (const auto& l : links_) {
+        const std::string* other = l.source == label ? &l.sink : l.sink == label ? &l.source : nullptr;
+        if (other == nullptr) continue;
+        const std::size_t j = index_.at(*other);
+        if (taken[j] || nodes_[j].act.activation() < min_activation) continue;
+        taken[j] = true;
+        next.push_back(j);
+      }
+    }
+    frontier = std::move(next);
+  }
+  NodeStructure out;
+  for (std::size_t i = 0; i < nodes_.size(); ++i)
+    if (taken[i]) {
+      out.index_[nodes_[i].label] = out.nodes_.size();
+      out.nodes_.push_back(nodes_[i]);
+    }
+  for (const auto& l : links_)
+    if (out.contains(l.source) && out.contains(l.sink)) out.links_.push_back(l);
+  return out;
+}
+
 double NodeStructure::mean_salience() const {
   if (nodes_.empty()) return 0.0;
   double sum = 0.0;

@@ -248,3 +248,227 @@ TEST_CASE("action selection: errors in the selection parameters", "[action_selec
   CHECK_THAT(config_error(selection_rig("selection: greedy")), Contains("modules[0].params.selection"));
   CHECK_THAT(config_error(selection_rig("ties: last")), Contains("modules[0].params.ties"));
 }
+
+// ---------------------------------------------------------------- neighbourhood and attention
+
+namespace {
+
+// x → a → b → c → d, e alone, c → a closes a cycle back.
+lida::NodeStructure chain() {
+  lida::NodeStructure ns;
+  ns.add_node("x", 0.2);
+  ns.add_node("a", 0.9);
+  ns.add_node("b", 0.8);
+  ns.add_node("c", 0.3);
+  ns.add_node("d", 0.7);
+  ns.add_node("e", 1.0);
+  ns.add_link("x", "a", "lateral");
+  ns.add_link("a", "b", "lateral");
+  ns.add_link("b", "c", "feature-of");
+  ns.add_link("c", "d", "lateral");
+  ns.add_link("c", "a", "causes");
+  return ns;
+}
+
+std::vector<std::string> labels(const lida::NodeStructure& ns) {
+  std::vector<std::string> out;
+  for (const auto& n : ns.nodes()) out.push_back(n.label);
+  return out;
+}
+
+std::vector<std::string> link_names(const lida::NodeStructure& ns) {
+  std::vector<std::string> out;
+  for (const auto& l : ns.links()) out.push_back(l.source + ">" + l.sink);
+  return out;
+}
+
+using Strings = std::vector<std::string>;
+
+}  // namespace
+
+TEST_CASE("node structure: the neighbourhood of nodes, by depth, both link directions, with a threshold",
+          "[node_structure]") {
+  const lida::NodeStructure ns = chain();
+  // depth 0: the origin alone, no link.
+  CHECK(labels(ns.neighbourhood({"a"}, 0)) == Strings{"a"});
+  CHECK(ns.neighbourhood({"a"}, 0).links().empty());
+  // depth 1 from a: x (a's source), b (its sink), c (c → a): the links among them.
+  auto d1 = ns.neighbourhood({"a"}, 1);
+  CHECK(labels(d1) == Strings{"x", "a", "b", "c"});
+  CHECK(link_names(d1) == Strings{"x>a", "a>b", "b>c", "c>a"});
+  // depth 2 adds d (through c); e is never reached.
+  auto d2 = ns.neighbourhood({"a"}, 2);
+  CHECK(labels(d2) == Strings{"x", "a", "b", "c", "d"});
+  CHECK(link_names(d2) == Strings{"x>a", "a>b", "b>c", "c>d", "c>a"});
+  // Neighbours below 0.5 are neither taken nor followed: x (0.2), c (0.3); so d is not reached.
+  auto t = ns.neighbourhood({"a"}, 3, 0.5);
+  CHECK(labels(t) == Strings{"a", "b"});
+  CHECK(link_names(t) == Strings{"a>b"});
+  // An origin below the threshold is still taken (c, 0.3); its neighbours b (0.8) and a (0.9,
+  // through c → a) reach 0.75, d (0.7) does not; a missing origin is skipped.
+  CHECK(labels(ns.neighbourhood({"c", "nowhere"}, 1, 0.75)) == Strings{"a", "b", "c"});
+  // The copies keep activation and salience.
+  CHECK(d1.find("b")->act.activation() == Approx(0.8));
+  CHECK(ns.neighbourhood({"e"}, 5).size() == 1);
+}
+
+namespace {
+
+// A workspace that keeps its CSM (no decay), a global workspace that broadcasts any coalition
+// at once, and the attention module with `codelets` (and `extra` parameters).
+std::string attention_rig(const std::string& codelets, const std::string& extra = "") {
+  return R"(modules:
+  - name: ws
+    type: lida.workspace
+    params: {decay_rate: 0.0}
+  - name: gw
+    type: lida.global_workspace
+    params: {individual_threshold: 0.0, refractory_ticks: 0, coalition_decay_rate: 0, no_coalition_ticks: 100000, no_broadcast_ticks: 100000}
+    connections: {listeners: [att, rec]}
+  - name: att
+    type: lida.attention
+    params:
+      codelets:
+)" + codelets + extra +
+         R"(
+    connections: {workspace: ws, global_workspace: gw}
+  - name: rec
+    type: test.recorder
+)";
+}
+
+}  // namespace
+
+TEST_CASE("attention, neighbourhood codelet: the sought node and its linked neighbours at depth 1 and 2",
+          "[attention]") {
+  for (int depth : {1, 2}) {
+    Rig rig(attention_rig("        - {name: seek-a, kind: neighbourhood, seeks: [a], depth: " + std::to_string(depth) +
+                          ", base_level: 0.5, ticks_per_run: 5, refractory: 50}"));
+    rig.get<lida::WorkspaceModule>("ws").receive_percept(chain());
+    rig.agent->run_ticks(5);  // the CSM update (tick 5, phase 20), then the codelet (phase 30)
+    auto& rec = rig.get<Recorder>("rec");
+    REQUIRE(rec.broadcasts.size() == 1);
+    const lida::Coalition& c = rec.broadcasts[0].second;
+    CHECK(c.codelet == "seek-a");
+    if (depth == 1) {
+      CHECK(labels(c.content) == Strings{"x", "a", "b", "c"});
+      CHECK(link_names(c.content) == Strings{"x>a", "a>b", "b>c", "c>a"});
+      // 0.5 × mean(0.2, 0.9, 0.8, 0.3) / 2 = 0.5 × 0.55 / 2 = 0.1375
+      CHECK(c.activation == Approx(0.1375));
+    } else {
+      CHECK(labels(c.content) == Strings{"x", "a", "b", "c", "d"});
+      CHECK(link_names(c.content) == Strings{"x>a", "a>b", "b>c", "c>d", "c>a"});
+      // 0.5 × mean(0.2, 0.9, 0.8, 0.3, 0.7) / 2 = 0.5 × 0.58 / 2 = 0.145
+      CHECK(c.activation == Approx(0.145));
+    }
+    auto ev = rig.of("coalition");
+    REQUIRE(ev.size() == 1);
+    CHECK(ev[0]["data"]["links"][0].dump() == R"({"source":"x","sink":"a","category":"lateral"})");
+    CHECK_THAT(rig.get<lida::AttentionModule>("att").summary(),
+               Contains("seek-a (seeks a, neighbourhood depth " + std::to_string(depth)));
+  }
+}
+
+TEST_CASE("attention, neighbourhood codelet: nothing while a sought node is missing, a basic coalition has no links",
+          "[attention]") {
+  Rig rig(attention_rig("        - {name: seek-az, kind: neighbourhood, seeks: [a, z], ticks_per_run: 5}\n"
+                        "        - {name: seek-b, seeks: [b], ticks_per_run: 5}"));
+  rig.get<lida::WorkspaceModule>("ws").receive_percept(chain());
+  rig.agent->run_ticks(5);
+  auto ev = rig.of("coalition");
+  REQUIRE(ev.size() == 1);
+  CHECK(ev[0]["data"]["codelet"] == "seek-b");
+  CHECK(ev[0]["data"].dump() == R"({"codelet":"seek-b","activation":0.2,"content":{"b":0.8}})");  // 0.5 × 0.8 / 2
+}
+
+TEST_CASE("attention, default codelet: the most active CSM node at or above its threshold", "[attention]") {
+  SECTION("depth 0: the node alone") {
+    Rig rig(attention_rig("        - {name: any, kind: default, base_level: 0.4, ticks_per_run: 5}"));
+    lida::NodeStructure ns = chain();
+    ns.remove("e");  // e (1.0) would win; without it a (0.9) does
+    rig.get<lida::WorkspaceModule>("ws").receive_percept(ns);
+    rig.agent->run_ticks(5);
+    auto& rec = rig.get<Recorder>("rec");
+    REQUIRE(rec.broadcasts.size() == 1);
+    CHECK(labels(rec.broadcasts[0].second.content) == Strings{"a"});
+    CHECK(rec.broadcasts[0].second.activation == Approx(0.4 * 0.9 / 2));  // 0.18
+  }
+  SECTION("depth 1: its neighbours at or above the threshold too") {
+    Rig rig(attention_rig("        - {name: any, kind: default, depth: 1, attention_threshold: 0.75, ticks_per_run: 5}"));
+    lida::NodeStructure ns = chain();
+    ns.remove("e");
+    rig.get<lida::WorkspaceModule>("ws").receive_percept(ns);
+    rig.agent->run_ticks(5);
+    auto& rec = rig.get<Recorder>("rec");
+    REQUIRE(rec.broadcasts.size() == 1);
+    // a (0.9) chosen; of its neighbours x (0.2), b (0.8), c (0.3) only b reaches 0.75.
+    CHECK(labels(rec.broadcasts[0].second.content) == Strings{"a", "b"});
+    CHECK(link_names(rec.broadcasts[0].second.content) == Strings{"a>b"});
+    CHECK(rec.broadcasts[0].second.activation == Approx(0.5 * (0.9 + 0.8) / 2 / 2));  // 0.425
+  }
+  SECTION("nothing at or above the threshold: no coalition") {
+    Rig rig(attention_rig("        - {name: any, kind: default, attention_threshold: 0.95, ticks_per_run: 5}"));
+    lida::NodeStructure ns = chain();
+    ns.remove("e");
+    rig.get<lida::WorkspaceModule>("ws").receive_percept(ns);
+    rig.agent->run_ticks(20);
+    CHECK(rig.of("coalition").empty());
+    CHECK_THAT(rig.get<lida::AttentionModule>("att").summary(), Contains("any (default: most active ≥ 0.95, depth 0"));
+  }
+}
+
+TEST_CASE("attention, learning: the winning codelet's base level is reinforced, all decay every tick", "[attention]") {
+  Rig rig(attention_rig("        - {name: seek-a, seeks: [a], base_level: 0.5, ticks_per_run: 5, refractory: 20}\n"
+                        "        - {name: seek-q, seeks: [q], base_level: 0.3, ticks_per_run: 5, refractory: 20}",
+                        "\n      learning: {reinforcement: 0.1, decay: linear, decay_rate: 0.001}"));
+  lida::NodeStructure ns;
+  ns.add_node("a", 1.0);
+  rig.get<lida::WorkspaceModule>("ws").receive_percept(ns);
+  auto& att = rig.get<lida::AttentionModule>("att");
+  rig.agent->run_ticks(150);
+  // The base level decays 0.001 per tick from tick 1; seek-a forms a coalition at ticks 5, 25,
+  // 45, … (refractory 20), which is broadcast at once and reinforced by +0.1 (clamped at 1):
+  //   tick 5:   0.5   − 0.005 = 0.495 → 0.595      tick 85:  0.815 → 0.915
+  //   tick 25:  0.595 − 0.020 = 0.575 → 0.675      tick 105: 0.895 → 0.995
+  //   tick 45:  0.655 → 0.755                      tick 125: 0.975 → 1.0 (clamped)
+  //   tick 65:  0.735 → 0.835                      tick 145: 0.980 → 1.0
+  // and by tick 150 it has decayed to 1.0 − 0.005 = 0.995. seek-q never forms (no q):
+  // 0.3 − 0.150 = 0.15.
+  const std::vector<double> before{0.495, 0.575, 0.655, 0.735, 0.815, 0.895, 0.975, 0.980};
+  const std::vector<double> after{0.595, 0.675, 0.755, 0.835, 0.915, 0.995, 1.0, 1.0};
+  auto ev = rig.of("codelet_learning");
+  REQUIRE(ev.size() == 8);
+  auto coalitions = rig.of("coalition");
+  REQUIRE(coalitions.size() == 8);
+  for (std::size_t i = 0; i < 8; ++i) {
+    INFO("learning event " << i);
+    CHECK(ev[i]["tick"] == static_cast<std::int64_t>(5 + 20 * i));
+    CHECK(ev[i]["data"]["codelet"] == "seek-a");
+    CHECK(ev[i]["data"]["before"].get<double>() == Approx(before[i]));
+    CHECK(ev[i]["data"]["base_level"].get<double>() == Approx(after[i]));
+    // The coalition carries the base level before the reinforcement: 1.0 × base / 2.
+    CHECK(coalitions[i]["data"]["activation"].get<double>() == Approx(before[i] / 2));
+  }
+  CHECK(att.base_levels()[0] == Approx(0.995));
+  CHECK(att.base_levels()[1] == Approx(0.15));
+  CHECK(att.codelets()[0]->won() == 8);
+  CHECK_THAT(att.summary(), Contains("won 8"));
+  CHECK_THAT(att.summary(), Contains("learning: reinforcement 0.1"));
+  // The learned base levels survive a new trial.
+  rig.agent->reset_trial({});
+  CHECK(att.codelets()[0]->base_level_activation() == Approx(0.995));
+}
+
+TEST_CASE("attention: errors in the codelet kinds and the learning map", "[attention][config]") {
+  auto err = [](const std::string& codelet, const std::string& extra = "") {
+    return config_error(attention_rig("        - " + codelet, extra));
+  };
+  CHECK_THAT(err("{kind: nearby, seeks: [a]}"),
+             Contains("bad.yaml:13:18: modules[2].params.codelets[0].kind: expected one of basic, neighbourhood, default, got \"nearby\""));
+  CHECK_THAT(err("{kind: default, seeks: [a]}"),
+             Contains("modules[2].params.codelets[0].seeks: a default codelet seeks nothing: it takes the most active node of the CSM"));
+  CHECK_THAT(err("{seeks: [a], depth: 2}"), Contains("modules[2].params.codelets[0].depth: depth is for kind: neighbourhood or default"));
+  CHECK_THAT(err("{kind: neighbourhood, seeks: [a], depth: -1}"), Contains("modules[2].params.codelets[0].depth"));
+  CHECK_THAT(err("{seeks: [a]}", "\n      learning: {decay: linear}"),
+             Contains("modules[2].params.learning: missing required key 'reinforcement'"));
+}

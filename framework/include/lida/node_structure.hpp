@@ -54,6 +54,12 @@ class NodeStructure {
   // Decays every node and link, then drops those below their removal threshold.
   // Returns how many nodes were dropped.
   std::size_t decay(std::int64_t ticks);
+  // The subgraph around `origins`: a copy of every node within `depth` links of an origin
+  // (links followed in either direction; depth 0 gives the origins alone) and of every link
+  // whose source and sink are both taken. Origins not in this structure are skipped; a node
+  // that is not an origin is taken (and followed further) only when its activation is at
+  // least `min_activation`. Nodes and links keep this structure's order.
+  NodeStructure neighbourhood(const std::vector<std::string>& origins, int depth, double min_activation = 0.0) const;
   // Mean over nodes of (activation + |incentive salience|) / 2; 0 when empty.
   double mean_salience() const;
 
