@@ -472,3 +472,184 @@ TEST_CASE("attention: errors in the codelet kinds and the learning map", "[atten
   CHECK_THAT(err("{seeks: [a]}", "\n      learning: {decay: linear}"),
              Contains("modules[2].params.learning: missing required key 'reinforcement'"));
 }
+
+// ---------------------------------------------------------------- procedural learning
+
+namespace {
+
+std::string procedural_rig(const std::string& params) {
+  return R"(modules:
+  - name: pm
+    type: lida.procedural_memory
+    params:
+      schemes:
+        - {name: eat, context: [foodFront], action: eat, adding: [full], deleting: [foodFront], base_level: 0.5}
+        - {name: turn, context: [foodFront], action: turn, result: [wall], base_level: 0.5}
+)" + params + R"(
+    connections: {action_selection: [rec]}
+  - name: rec
+    type: test.recorder
+)";
+}
+
+lida::Coalition broadcast_of(const std::vector<std::string>& nodes) {
+  lida::Coalition c;
+  for (const auto& n : nodes) c.content.add_node(n, 1.0);
+  c.activation = 0.5;
+  c.codelet = "test";
+  return c;
+}
+
+// Runs the agent to `tick` (from where it is).
+void to_tick(Rig& rig, std::int64_t tick) { rig.agent->run_ticks(tick - rig.agent->current_tick()); }
+
+}  // namespace
+
+TEST_CASE("procedural memory: adding and deleting lists go into the behaviour, learning off changes nothing",
+          "[procedural_memory]") {
+  Rig rig(procedural_rig(""));
+  auto& pm = rig.get<lida::ProceduralMemoryModule>("pm");
+  auto& rec = rig.get<Recorder>("rec");
+  to_tick(rig, 10);
+  pm.receive_broadcast(broadcast_of({"foodFront"}));
+  REQUIRE(rec.behaviours.size() == 2);
+  CHECK(rec.behaviours[0].adding == Strings{"full"});
+  CHECK(rec.behaviours[0].deleting == Strings{"foodFront"});
+  CHECK(rec.behaviours[1].adding.empty());
+  pm.receive_action(rec.behaviours[0]);
+  CHECK(pm.pending().empty());
+  to_tick(rig, 15);
+  pm.receive_broadcast(broadcast_of({"full"}));
+  CHECK(pm.schemes()[0].base_level == 0.5);
+  CHECK(rig.of("scheme_learning").empty());
+  CHECK_THAT(pm.summary(), Contains("[eat: foodFront → eat +full -foodFront]"));
+}
+
+TEST_CASE("procedural learning: reinforced when the result follows within the window, weakened when it does not",
+          "[procedural_memory]") {
+  Rig rig(procedural_rig(
+      "      learning: {reinforcement: 0.1, decay: linear, decay_rate: 0.001}\n"
+      "      learning_window: 10\n"
+      "      weakening: 0.5"));
+  auto& pm = rig.get<lida::ProceduralMemoryModule>("pm");
+  auto eat = [&] {
+    lida::Behaviour b;
+    b.scheme = "eat";
+    b.action = "eat";
+    pm.receive_action(b);
+  };
+  const auto base = [&] { return pm.schemes()[0].base_level; };
+  // Base 0.5, decaying 0.001 per tick from tick 1.
+  to_tick(rig, 10);
+  eat();                                                // selected at tick 10 (base 0.490)
+  to_tick(rig, 12);
+  pm.receive_broadcast(broadcast_of({"foodFront"}));    // no result yet: still waiting
+  CHECK(pm.pending().size() == 1);
+  to_tick(rig, 15);
+  pm.receive_broadcast(broadcast_of({"full"}));         // full appeared, foodFront gone
+  CHECK(base() == Approx(0.485 + 0.1));                 // 0.5 − 15 × 0.001 = 0.485 → 0.585
+  CHECK(pm.pending().empty());
+  to_tick(rig, 20);
+  eat();                                                // selected at tick 20
+  to_tick(rig, 25);
+  pm.receive_broadcast(broadcast_of({"full", "foodFront"}));  // foodFront still there: no result
+  to_tick(rig, 30);
+  CHECK(pm.pending().size() == 1);                      // tick 30 − 20 = 10: still in the window
+  to_tick(rig, 31);                                     // 11 > 10: the window has passed
+  // 0.585 − 16 × 0.001 = 0.569, then excited by −0.5 × 0.1: 0.519.
+  CHECK(base() == Approx(0.519));
+  CHECK(pm.pending().empty());
+  to_tick(rig, 40);
+  eat();
+  to_tick(rig, 42);
+  pm.receive_broadcast(broadcast_of({"full", "tired"}));
+  CHECK(base() == Approx(0.519 - 0.011 + 0.1));          // 0.508 → 0.608
+  to_tick(rig, 50);
+  CHECK(base() == Approx(0.600));
+  // The other scheme only decayed: 0.5 − 50 × 0.001.
+  CHECK(pm.schemes()[1].base_level == Approx(0.45));
+
+  auto ev = rig.of("scheme_learning");
+  REQUIRE(ev.size() == 3);
+  CHECK(ev[0]["tick"] == 15);
+  CHECK(ev[0]["data"]["outcome"] == "reinforced");
+  CHECK(ev[0]["data"]["selected_tick"] == 10);
+  CHECK(ev[0]["data"]["before"].get<double>() == Approx(0.485));
+  CHECK(ev[1]["tick"] == 31);
+  CHECK(ev[1]["data"]["outcome"] == "weakened");
+  CHECK(ev[1]["data"]["base_level"].get<double>() == Approx(0.519));
+  CHECK(ev[2]["data"]["outcome"] == "reinforced");
+  CHECK_THAT(pm.summary(), Contains("window 10 ticks, 0 waiting for their result"));
+  CHECK_THAT(pm.summary(), Contains("-foodFront; base 0.6"));
+  // The learned base levels survive a new trial; what was waiting does not.
+  eat();
+  rig.agent->reset_trial({});
+  CHECK(pm.pending().empty());
+  CHECK(pm.schemes()[0].base_level == Approx(0.600));
+}
+
+TEST_CASE("procedural learning: the learning curve over repeated trials with a sigmoid excite", "[procedural_memory]") {
+  // The scheme `turn` has no adding list, so its result [wall] is what is expected. Without
+  // decay and with a sigmoid excite of slope 1 and reinforcement 0.1, after n successful
+  // trials the base level is σ(σ⁻¹(0.5) + 0.1 n) = σ(0.1 n) = 1 / (1 + e^(−0.1 n)):
+  // 0.524979, 0.549834, 0.574443, 0.598688, 0.622459, ..., σ(1.0) = 0.731059.
+  Rig rig(procedural_rig("      learning: {reinforcement: 0.1, excite: sigmoid}\n      learning_window: 5"));
+  auto& pm = rig.get<lida::ProceduralMemoryModule>("pm");
+  auto& rec = rig.get<Recorder>("rec");
+  std::vector<double> curve;
+  for (int trial = 1; trial <= 10; ++trial) {
+    rec.behaviours.clear();
+    to_tick(rig, 10 * trial);
+    pm.receive_broadcast(broadcast_of({"foodFront"}));
+    REQUIRE(rec.behaviours.size() == 2);
+    // The behaviour's activation is the base level (× the context's activation 1).
+    CHECK(rec.behaviours[1].activation == Approx(1.0 / (1.0 + std::exp(-0.1 * (trial - 1)))));
+    pm.receive_action(rec.behaviours[1]);
+    to_tick(rig, 10 * trial + 3);
+    pm.receive_broadcast(broadcast_of({"wall"}));
+    curve.push_back(pm.schemes()[1].base_level);
+  }
+  for (int n = 1; n <= 10; ++n) {
+    INFO("trial " << n);
+    CHECK(curve[n - 1] == Approx(1.0 / (1.0 + std::exp(-0.1 * n))));
+  }
+  CHECK(curve[9] == Approx(0.731059).epsilon(1e-5));
+  // The eat scheme was never selected: unchanged.
+  CHECK(pm.schemes()[0].base_level == 0.5);
+  // A broadcast outside the window does not count (window 5: the selection at 110 waits
+  // until 115; at 116 it has expired, here without weakening).
+  to_tick(rig, 110);
+  pm.receive_action(rec.behaviours[1]);
+  to_tick(rig, 116);
+  pm.receive_broadcast(broadcast_of({"wall"}));
+  CHECK(pm.schemes()[1].base_level == Approx(curve[9]));
+  auto ev = rig.of("scheme_learning");
+  REQUIRE(ev.size() == 11);
+  CHECK(ev.back()["data"]["outcome"] == "expired");
+  CHECK(ev.back()["tick"] == 116);
+}
+
+TEST_CASE("procedural memory: errors in the lists and the learning parameters", "[procedural_memory][config]") {
+  auto err = [](const std::string& scheme, const std::string& params) {
+    return config_error(R"(modules:
+  - name: pm
+    type: lida.procedural_memory
+    params:
+      schemes:
+        - )" + scheme + "\n" + params + R"(
+    connections: {action_selection: [rec]}
+  - name: rec
+    type: test.recorder
+)");
+  };
+  CHECK_THAT(err("{name: eat, context: [food], action: eat, adding: [full], deleting: [full]}", ""),
+             Contains("bad.yaml:6:79: modules[0].params.schemes[0].deleting: 'full' is in both the adding and the deleting list"));
+  CHECK_THAT(err("{name: eat, context: [food], action: eat, adding: {full: 1}}", ""),
+             Contains("modules[0].params.schemes[0].adding"));
+  CHECK_THAT(err("{name: eat, context: [food], action: eat}", "      weakening: 0.5"),
+             Contains("modules[0].params.weakening: needs a learning map (the weakening is a share of its reinforcement)"));
+  CHECK_THAT(err("{name: eat, context: [food], action: eat}", "      learning: {reinforcement: 0.1, excite: steep}"),
+             Contains("modules[0].params.learning.excite"));
+  CHECK_THAT(err("{name: eat, context: [food], action: eat}", "      learning_window: 0"),
+             Contains("modules[0].params.learning_window"));
+}

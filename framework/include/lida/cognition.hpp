@@ -90,6 +90,8 @@ struct Behaviour {
   std::vector<std::string> context;
   std::vector<std::string> result;
   std::map<std::string, double> arguments;     // from the scheme, passed to the motor plan
+  std::vector<std::string> adding;             // nodes the scheme expects to appear after the action
+  std::vector<std::string> deleting;           // nodes it expects to disappear
   double activation = 0.0;
   std::int64_t instantiated_tick = 0;
   std::uint64_t id = 0;
