@@ -1,7 +1,7 @@
 if(NOT TARGET lida_framework)
   return()
 endif()
-add_executable(lida_cognition_tests test_modules.cpp)
+add_executable(lida_cognition_tests test_modules.cpp test_pam.cpp)
 target_link_libraries(lida_cognition_tests PRIVATE lida_builtins lida_catch_main)
 lida_target_defaults(lida_cognition_tests)
 catch_discover_tests(lida_cognition_tests TEST_PREFIX "cognition: ")

@@ -11,10 +11,15 @@
 namespace lida {
 
 // A named scalar channel of a world: a sensor, an actuator or a ground-truth quantity.
+// A categorical channel names its categories; its value is the index of the current one
+// (0 for categories[0], ...), so that a feature detector can test `is: food`. Empty: a
+// numeric channel. A family of channels NAME[0] … NAME[n-1] (a grid of cells) is addressed
+// by a detector as `channel: NAME, index: i`.
 struct Channel {
   std::string name;
   std::string unit;
   std::string doc;
+  std::vector<std::string> categories{};
 };
 
 // Settings of one trial that a protocol hands to the world (object mass, ...), by name.
