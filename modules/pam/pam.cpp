@@ -201,6 +201,7 @@ bool PerceptualAssociativeMemory::read_condition(Fields& f, const YAML::Node& at
   const bool range = f.has("min") || f.has("max");
   const bool category = f.has("is");
   if (int(compare) + int(range) + int(category) > 1) {
+    for (const char* k : {"op", "value", "min", "max", "is"}) (void)f.node(k);  // known keys, not unknown ones
     f.error(at, path, "a condition has one test: op and value, min and/or max, or is; not several");
     return false;
   }

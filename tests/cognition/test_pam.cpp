@@ -307,36 +307,35 @@ TEST_CASE("PAM detector errors: categories, indices and condition forms are chec
       "        - {node: a, when: [{channel: nearr, max: 1}, {channel: cel, index: 0, max: 1}]}\n"
       "        - {node: a, when: []}\n"));
   INFO(s);
-  CHECK_THAT(s, Contains("bad.yaml:12:45: modules[1].params.detectors[0].is: 'fod' is not a category of channel "
+  CHECK_THAT(s, Contains("bad.yaml:11:41: modules[1].params.detectors[0].is: 'fod' is not a category of channel "
                          "'front' (did you mean 'food'?; its categories: food, wall, empty)"));
-  CHECK_THAT(s, Contains("bad.yaml:13:43: modules[1].params.detectors[1].index: index 9 is out of range: channel "
+  CHECK_THAT(s, Contains("bad.yaml:12:43: modules[1].params.detectors[1].index: index 9 is out of range: channel "
                          "family 'cell' has cell[0] to cell[8]"));
-  CHECK_THAT(s, Contains("bad.yaml:14:44: modules[1].params.detectors[2].is: channel 'near' is numeric (it has no "
+  CHECK_THAT(s, Contains("bad.yaml:13:40: modules[1].params.detectors[2].is: channel 'near' is numeric (it has no "
                          "categories): test it with op and value, or min/max"));
-  CHECK_THAT(s, Contains("bad.yaml:15:55: modules[1].params.detectors[3].max: the range is empty: max must be above "
+  CHECK_THAT(s, Contains("bad.yaml:14:51: modules[1].params.detectors[3].max: the range is empty: max must be above "
                          "min (min <= x < max)"));
-  CHECK_THAT(s, Contains("bad.yaml:16:11: modules[1].params.detectors[4]: a condition has one test: op and value, "
+  CHECK_THAT(s, !Contains("unknown key"));  // the keys of a condition with several tests are known ones
+  CHECK_THAT(s, Contains("bad.yaml:15:11: modules[1].params.detectors[4]: a condition has one test: op and value, "
                          "min and/or max, or is; not several"));
-  CHECK_THAT(s, Contains("bad.yaml:17:22: modules[1].params.detectors[5].channel: a detector with `when` takes its "
+  CHECK_THAT(s, Contains("bad.yaml:16:30: modules[1].params.detectors[5].channel: a detector with `when` takes its "
                          "conditions from that list: move 'channel' into one of them"));
-  CHECK_THAT(s, Contains("bad.yaml:18:36: modules[1].params.detectors[6].when[0].channel: sensory memory 'sm' has no "
+  CHECK_THAT(s, Contains("bad.yaml:17:38: modules[1].params.detectors[6].when[0].channel: sensory memory 'sm' has no "
                          "channel 'nearr'"));
-  CHECK_THAT(s, Contains("bad.yaml:18:67: modules[1].params.detectors[6].when[1].channel: 'cel' is not an indexed "
+  CHECK_THAT(s, Contains("bad.yaml:17:64: modules[1].params.detectors[6].when[1].channel: 'cel' is not an indexed "
                          "channel family (there is no channel 'cel[0]')"));
-  CHECK_THAT(s, Contains("bad.yaml:19:26: modules[1].params.detectors[7].when: expected a non-empty list of "
+  CHECK_THAT(s, Contains("bad.yaml:18:27: modules[1].params.detectors[7].when: expected a non-empty list of "
                          "conditions {channel, index, op, value, min, max, is}"));
 }
 
 TEST_CASE("PAM parameter errors: propagation mode and learning map", "[pam][config]") {
-  const std::string s = config_error(pam_agent(
-      "      nodes: [{label: a}]\n"
-      "      propagation_mode: java\n"
-      "      learning: {reinforcement: 0.1, excite: sigmod}\n"));
-  INFO(s);
-  CHECK_THAT(s, Contains("bad.yaml:11:25: modules[1].params.propagation_mode:"));
-  CHECK_THAT(s, Contains("passing, lida"));
-  CHECK_THAT(s, Contains("modules[1].params.learning.excite: unknown excite strategy 'sigmod' (expected linear or "
-                         "sigmoid)"));
+  const std::string mode = config_error(pam_agent("      nodes: [{label: a}]\n      propagation_mode: java\n"));
+  CHECK_THAT(mode, Contains("bad.yaml:10:25: modules[1].params.propagation_mode: expected one of passing, lida, got "
+                            "\"java\""));
+  const std::string learning =
+      config_error(pam_agent("      nodes: [{label: a}]\n      learning: {reinforcement: 0.1, excite: sigmod}\n"));
+  CHECK_THAT(learning, Contains("bad.yaml:10:46: modules[1].params.learning.excite: unknown excite strategy 'sigmod' "
+                                "(expected linear or sigmoid)"));
 }
 
 namespace {

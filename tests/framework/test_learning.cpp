@@ -97,17 +97,17 @@ TEST_CASE("base-level learning: the defaults are linear excitation and no decay"
 
 TEST_CASE("base-level learning: errors in the learning map are located", "[learning][config]") {
   CHECK_THAT(learning_error("{learning: 0.1}"),
-             Contains("learn.yaml:4:23: modules[0].params.learning: expected a map {reinforcement, excite, slope, "
+             Contains("learn.yaml:4:24: modules[0].params.learning: expected a map {reinforcement, excite, slope, "
                       "decay, decay_rate}"));
   CHECK_THAT(learning_error("{learning: {excite: linear}}"),
-             Contains("learn.yaml:4:23: modules[0].params.learning: missing required key 'reinforcement'"));
+             Contains("learn.yaml:4:24: modules[0].params.learning: missing required key 'reinforcement'"));
   CHECK_THAT(learning_error("{learning: {reinforcement: 1.5}}"),
-             Contains("learn.yaml:4:39: modules[0].params.learning.reinforcement:"));
+             Contains("learn.yaml:4:40: modules[0].params.learning.reinforcement: expected a number in [0, 1], got 1.5"));
   CHECK_THAT(learning_error("{learning: {reinforcement: 0.1, excite: sigmod}}"),
-             Contains("learn.yaml:4:52: modules[0].params.learning.excite: unknown excite strategy 'sigmod' "
+             Contains("learn.yaml:4:53: modules[0].params.learning.excite: unknown excite strategy 'sigmod' "
                       "(expected linear or sigmoid)"));
   CHECK_THAT(learning_error("{learning: {reinforcement: 0.1, decay: fast}}"),
-             Contains("learn.yaml:4:51: modules[0].params.learning.decay: unknown decay strategy 'fast' (expected "
+             Contains("learn.yaml:4:52: modules[0].params.learning.decay: unknown decay strategy 'fast' (expected "
                       "linear, exponential or none)"));
   CHECK_THAT(learning_error("{learning: {reinforcement: 0.1, decay_rat: 0.1}}"),
              Contains("modules[0].params.learning.decay_rat: unknown key 'decay_rat' (did you mean 'decay_rate'?)"));
