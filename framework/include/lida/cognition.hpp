@@ -124,4 +124,40 @@ class LongTermMemory {
   virtual std::vector<std::string> names() const = 0;
 };
 
+// Receives a cue: content of the workspace (its nodes above a threshold) with which an
+// episodic memory is probed for what it associates with it.
+class CueListener {
+ public:
+  static constexpr const char* kInterface = "lida.cue_listener";
+  virtual ~CueListener() = default;
+  virtual void receive_cue(const NodeStructure& cue) = 0;
+};
+
+// Receives a local association: what an episodic memory recalled from a cue.
+class LocalAssociationListener {
+ public:
+  static constexpr const char* kInterface = "lida.local_association_listener";
+  virtual ~LocalAssociationListener() = default;
+  virtual void receive_local_association(const NodeStructure& association) = 0;
+};
+
+// An episode of an episodic memory: the node labels of one broadcast content, with how often
+// it was stored and recalled.
+struct Episode {
+  std::vector<std::string> labels;  // in the order they came
+  std::uint64_t id = 0;             // storage order within its memory, from 1
+  std::int64_t first_tick = 0;      // when it was first stored
+  std::int64_t last_tick = 0;       // when it was last stored (a repeated broadcast)
+  std::uint32_t writes = 0;         // how often it was stored
+  std::uint32_t recalls = 0;        // how often a cue recalled it
+};
+
+// Receives episodes consolidated from a transient episodic memory (declarative memory).
+class EpisodeListener {
+ public:
+  static constexpr const char* kInterface = "lida.episode_listener";
+  virtual ~EpisodeListener() = default;
+  virtual void receive_episode(const Episode& episode) = 0;
+};
+
 }  // namespace lida
