@@ -1,0 +1,7 @@
+if(NOT TARGET lida_mod_episodic_memory)
+  return()
+endif()
+add_executable(lida_episodic_memory_tests test_episodic_memory.cpp)
+target_link_libraries(lida_episodic_memory_tests PRIVATE lida_builtins lida_catch_main)
+lida_target_defaults(lida_episodic_memory_tests)
+catch_discover_tests(lida_episodic_memory_tests TEST_PREFIX "episodic_memory: ")
