@@ -137,7 +137,7 @@ TEST_CASE("episodic memory: a cue with part of B brings B's other nodes into the
     CHECK(ws.episodic_buffer().find("b3")->act.activation() == Approx(0.5));  // recall_activation
     CHECK_FALSE(ws.current_situational_model().contains("b3"));
     CHECK_THAT(ws.summary(), Contains("| episodic buffer: "));
-    CHECK_THAT(tem.summary(), Contains("3 episodes stored (3 kept), 12 labels"));
+    CHECK_THAT(tem.summary(), Contains("3 episodes (3 writes), 12 labels"));
     CHECK_THAT(tem.summary(), Contains("last cue [b1, b2] at tick 15 → [b3, b4]"));
 
     const std::size_t updates = rig.events.of("csm_update").size();  // 1: tick 5
@@ -325,4 +325,27 @@ TEST_CASE("episodic memory: without cue parameters the workspace spawns no cue t
   CHECK(cued.events.of("start")[0].data["tasks"].get<int>() == plain.events.of("start")[0].data["tasks"].get<int>() + 2);
   plain.agent->run_ticks(30);
   CHECK(plain.events.of("cue").empty());
+}
+
+TEST_CASE("episodic memory: the example agent cues its memories and recalls into the CSM", "[episodic_memory][integration]") {
+  lida::Registry reg = registry();
+  auto cfg = lida::load_agent_config(std::string(LIDA_SOURCE_DIR) + "/config/agents/episodic_demo.yaml", {}, reg);
+  lida::Agent agent(cfg, reg);
+  Events events;
+  agent.add_sink(&events);
+  agent.start();
+  agent.run_ticks(200);
+  // The cue task runs every 15 ticks: ticks 15, 30, ..., 195 (13 runs), each with a cue.
+  const auto cues = events.of("cue");
+  REQUIRE(cues.size() == 13);
+  CHECK(cues[0].tick == 15);
+  // Both memories answer every cue.
+  CHECK(events.of("local_association").size() == 2 * cues.size());
+  // At least one recall brought labels beyond its cue, and TEM consolidated into DM.
+  bool recalled = false;
+  for (const auto& e : events.of("local_association"))
+    if (!e.data["labels"].empty()) recalled = true;
+  CHECK(recalled);
+  CHECK_FALSE(events.of("consolidation").empty());
+  CHECK(events.of("consolidation")[0].tick == 50);
 }

@@ -290,7 +290,7 @@ std::vector<Episode> EpisodicMemoryModule::episodes() const {
 
 std::string EpisodicMemoryModule::summary() const {
   std::ostringstream os;
-  os << stored_ << " episodes stored (" << ring_.size() << " kept), " << vocabulary_.size() << " labels, magnitude "
+  os << ring_.size() << " episodes (" << stored_ << " writes), " << vocabulary_.size() << " labels, magnitude "
      << (memory_ ? memory_->total_magnitude() : 0);
   if (horizon_ > 0) os << ", forgets a single trace within " << horizon_ * static_cast<std::size_t>(decay_ticks_) << " ticks";
   if (kind_ == Kind::Transient && consolidation_ticks_ > 0) os << ", " << consolidated_ << " consolidated";
