@@ -33,7 +33,8 @@ if(lida_viewer_browser_missing)
 endif()
 foreach(test loads_without_console_errors one_cycle_per_broadcast clicking_a_cycle_shows_its_winner
              the_url_selects_a_cycle a_version_1_trace_opens moving_the_scrubber_moves_the_arm
-             play_advances_the_tick_and_pause_stops_it lida_view_screenshot_draws_the_replay)
+             play_advances_the_tick_and_pause_stops_it lida_view_screenshot_draws_the_replay
+             episodic_recall_and_learning_are_shown)
   add_test(NAME viewer.browser.${test}
     COMMAND ${lida_viewer_python} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_page.py -k test_${test})
   set_tests_properties(viewer.browser.${test} PROPERTIES TIMEOUT 60

@@ -186,3 +186,39 @@ def test_lida_view_screenshot_draws_the_replay(trace):
     assert head[:8] == b"\x89PNG\r\n\x1a\n" and head[12:16] == b"IHDR"
     assert struct.unpack(">II", head[16:24]) == (640, 480)
     assert os.path.getsize(png) > 10000   # a drawing, not a blank picture
+
+
+def test_episodic_recall_and_learning_are_shown(tmp_path, browser):
+    """The episodic demo with codelet learning switched on: a cycle whose cue recalled labels
+    shows them, with the memory and the cue, and a cycle whose winning codelet was reinforced
+    shows the codelet's base level before and after."""
+    t = str(tmp_path / "episodic.jsonl")
+    subprocess.run([LIDA, "run", os.path.join(SOURCE, "config/agents/episodic_demo.yaml"), "--trace", t,
+                    "--set", "modules.attention.params.learning={reinforcement: 0.05}",
+                    "--set", "modules.global_workspace.connections.listeners=[workspace, procedural_memory, tem, attention]"],
+                   check=True, capture_output=True, cwd=SOURCE)
+    page = str(tmp_path / "episodic.html")
+    subprocess.run([LIDA, "view", t, "--out", page], check=True, capture_output=True)
+    with open(t) as f:
+        events = [json.loads(line) for line in f if line.strip()]
+    recall = next(e for e in events if e["event"] == "local_association" and e["data"]["labels"] and e["cycle"] > 0)
+    open_page(browser, page, f'#cycle={recall["cycle"]}')
+    assert [e for e in browser.get_log("browser") if e["level"] == "SEVERE"] == []
+    heading = browser.find_element(By.ID, "episodic-recall")
+    cues = [e for e in events if e["event"] == "local_association" and e["cycle"] == recall["cycle"]]
+    answered = [e for e in cues if e["data"]["labels"]]
+    assert heading.text == f"Episodic recall during the cycle ({len(cues)} cues, {len(answered)} recalled)"
+    rows = heading.find_element(By.XPATH, "following-sibling::table[1]").find_elements(By.CSS_SELECTOR, "tbody tr")
+    cells = [[td.text for td in r.find_elements(By.TAG_NAME, "td")] for r in rows]
+    assert [str(recall["tick"]), recall["module"], ", ".join(recall["data"]["cue"]),
+            ", ".join(recall["data"]["labels"])] in [c[:4] for c in cells]
+    browser.save_screenshot(screenshot_path("episodic_recall.png"))
+
+    learned = next(e for e in events if e["event"] == "codelet_learning" and e["cycle"] > 0)
+    browser.find_element(By.CSS_SELECTOR, f'#timeline .cycle[data-cycle="{learned["cycle"]}"]').click()
+    rows = browser.find_element(By.ID, "learning").find_element(By.XPATH, "following-sibling::table[1]") \
+        .find_elements(By.CSS_SELECTOR, "tbody tr")
+    cells = [[td.text for td in r.find_elements(By.TAG_NAME, "td")] for r in rows]
+    d = learned["data"]
+    assert [str(learned["tick"]), learned["module"], f'codelet {d["codelet"]}',
+            f'{d["before"]:.3f} → {d["base_level"]:.3f}'] in cells

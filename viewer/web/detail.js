@@ -54,6 +54,24 @@ export function renderCycle(root, model, cycle) {
     root.append(section(`Percepts (${percepts.length}; the last, tick ${last.tick})`), kvTable(last.data.nodes || last.data));
   }
 
+  // What the episodic memories recalled when cued, and what was learned, when the agent has them.
+  const recalls = events.filter((e) => e.event === 'local_association');
+  if (recalls.length) {
+    const answered = recalls.filter((e) => (e.data.labels || []).length).length;
+    const recall = section(`Episodic recall during the cycle (${recalls.length} cues, ${answered} recalled)`);
+    recall.id = 'episodic-recall';
+    root.append(recall, table(['tick', 'memory', 'cue', 'recalled', 'reads'], recalls.map((e) => ({cells: [
+      String(e.tick), e.module, (e.data.cue || []).join(', '), (e.data.labels || []).join(', ') || '—',
+      `${e.data.iterations}${e.data.converged ? '' : ', not converged'}`]}))));
+  }
+  const learned = events.filter((e) => ['pam_learning', 'codelet_learning', 'scheme_learning'].includes(e.event));
+  if (learned.length) {
+    const h = section(`Learning during the cycle (${learned.length})`);
+    h.id = 'learning';
+    root.append(h, table(['tick', 'module', 'what', 'base level'], learned.map((e) => ({cells: [String(e.tick), e.module,
+      ...learningCells(e)]}))));
+  }
+
   const behaviours = events.filter((e) => e.event === 'behaviour_instantiated');
   root.append(section(`Behaviours instantiated (${behaviours.length})`));
   root.append(behaviours.length ? table(['scheme', 'action', 'activation'],
@@ -123,6 +141,15 @@ function coalitionEvents(model, c) {
     if (e.event === 'coalition') out.unshift(e.data);
   }
   return out;
+}
+
+// A learning event as (what, base level): a PAM node's, a codelet's or a scheme's new base level.
+function learningCells(e) {
+  const d = e.data || {};
+  if (e.event === 'pam_learning') return ['nodes', compact(d.nodes)];
+  const change = `${fmt(d.before)} → ${fmt(d.base_level)}`;
+  if (e.event === 'codelet_learning') return [`codelet ${d.codelet}`, change];
+  return [`scheme ${d.scheme} (${d.outcome})`, change];
 }
 
 function section(text) {
