@@ -134,8 +134,12 @@ void WorkspaceModule::update_csm() {
   buffer_.clear();
   // Then the local associations of the episodic buffer, after the percepts (a recalled node
   // the percepts brought too is listed once).
-  for (auto& n : episodic_.nodes())
-    if (!csm_.contains(n.label)) entered.push_back(n.label);
+  // A recalled node carries no incentive salience of its own: one already in the CSM keeps
+  // the salience it has there (merge() would take the buffer's 0).
+  for (auto& n : episodic_.nodes()) {
+    if (const Node* there = csm_.find(n.label)) n.incentive_salience = there->incentive_salience;
+    else entered.push_back(n.label);
+  }
   if (!episodic_.empty()) csm_.merge(episodic_);
   episodic_.clear();
   for (const auto& r : rules_) {

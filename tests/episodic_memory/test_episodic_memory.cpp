@@ -349,3 +349,73 @@ TEST_CASE("episodic memory: the example agent cues its memories and recalls into
   CHECK_FALSE(events.of("consolidation").empty());
   CHECK(events.of("consolidation")[0].tick == 50);
 }
+
+TEST_CASE("episodic memory: a memory kept across trials shorter than its period still decays on time",
+          "[episodic_memory]") {
+  // DM keeps its content across trials and decays every 30 ticks; each trial lasts 20 ticks and
+  // sets the clock back to 0. Its decays come 30 and 60 ticks of running after the start:
+  // trial 1 has none, trial 2 one at its tick 10 (20 + 10 = 30), trial 3 one at its tick 20
+  // (40 + 20 = 60). Before the periods counted across trials, a 20-tick trial never reached 30.
+  Rig rig("seed: 3\nmodules:\n"
+          "  - name: dm\n    type: lida.declarative_memory\n    params: {seed: 12, decay_ticks: 30, write_weight: 8}\n");
+  auto& dm = rig.get<lida::EpisodicMemoryModule>("dm");
+  dm.receive_episode(lida::Episode{B, 1, 0, 0, 1, 0});
+  const auto magnitude0 = dm.memory().total_magnitude();
+  REQUIRE(magnitude0 > 0);
+  std::vector<std::pair<int, std::int64_t>> decays;  // (trial, tick)
+  for (int trial = 1; trial <= 3; ++trial) {
+    if (trial > 1) rig.agent->reset_trial(lida::TrialSettings{});
+    const std::size_t before = rig.events.of("memory_decay").size();
+    rig.agent->run_ticks(20);
+    const auto all = rig.events.of("memory_decay");
+    for (std::size_t i = before; i < all.size(); ++i) decays.push_back({trial, all[i].tick});
+  }
+  CHECK(decays == std::vector<std::pair<int, std::int64_t>>{{2, 10}, {3, 20}});
+  // Two halvings of counters of ±8 per active location: 8 → 4 → 2, a quarter of the magnitude.
+  CHECK(dm.memory().total_magnitude() * 4 == magnitude0);
+}
+
+TEST_CASE("episodic memory: a reset of TEM first consolidates what is pending, and starts the episode ids again",
+          "[episodic_memory]") {
+  Rig rig(consolidation_rig("all"));
+  auto& tem = rig.get<lida::EpisodicMemoryModule>("tem");
+  auto& dm = rig.get<lida::EpisodicMemoryModule>("dm");
+  rig.agent->run_ticks(6);              // past the consolidation at tick 5, with nothing pending
+  tem.receive_broadcast(broadcast(A));  // pending until tick 10
+  CHECK(dm.stored() == 0);
+  rig.agent->reset_trial(lida::TrialSettings{});
+  CHECK(dm.stored() == 1);  // A reached DM at the reset
+  const auto cons = rig.events.of("consolidation");
+  REQUIRE(cons.size() == 1);
+  CHECK(cons[0].data["episodes"][0] == lida::Json(A));
+  tem.receive_broadcast(broadcast(B));
+  REQUIRE(tem.episodes().size() == 1);
+  CHECK(tem.episodes()[0].id == 1);
+}
+
+TEST_CASE("episodic memory: the counters' size is bounded", "[episodic_memory]") {
+  const std::string s = config_error("modules:\n  - name: tem\n    type: lida.transient_episodic_memory\n"
+                                     "    params: {locations: 1000000, bits: 1000}\n");
+  CHECK_THAT(s, Contains("modules[0].params.locations: locations × bits = 1000000000 counters (1907 MiB) exceeds the "
+                         "limit of 134217728 counters (256 MiB)"));
+}
+
+TEST_CASE("episodic memory: a recalled node keeps the incentive salience it has in the CSM", "[episodic_memory]") {
+  Rig rig(cue_rig(1, "decay_ticks: 0"));
+  auto& ws = rig.get<lida::WorkspaceModule>("ws");
+  lida::NodeStructure percept;
+  percept.add_node("tone", 1.0).incentive_salience = 1.0;
+  ws.receive_percept(percept);
+  rig.agent->run_ticks(5);  // the CSM update at tick 5 takes the percept
+  REQUIRE(ws.current_situational_model().find("tone") != nullptr);
+  lida::NodeStructure recalled;
+  recalled.add_node("tone", 0.5);  // a local association: no salience of its own
+  recalled.add_node("bell", 0.5);
+  ws.receive_local_association(recalled);
+  rig.agent->run_ticks(5);
+  const lida::Node* tone = ws.current_situational_model().find("tone");
+  REQUIRE(tone != nullptr);
+  CHECK(tone->incentive_salience == 1.0);
+  REQUIRE(ws.current_situational_model().find("bell") != nullptr);
+  CHECK(ws.current_situational_model().find("bell")->incentive_salience == 0.0);
+}

@@ -115,6 +115,16 @@ void EpisodicMemoryModule::configure(const Params& p, Diagnostics& diag) {
                                            std::to_string(bits) + ")"));
     ok = false;
   }
+  // The counters take locations × bits × 2 bytes: bounded, so that a typo cannot ask for
+  // gigabytes (Java LIDA's TEM, 10000 × 1000, takes 20 MB).
+  constexpr std::uint64_t kMaxCounters = std::uint64_t{1} << 27;  // 256 MiB of counters
+  const auto counters = static_cast<std::uint64_t>(p.get_int("locations")) * static_cast<std::uint64_t>(bits);
+  if (counters > kMaxCounters) {
+    diag.add(p.error("locations", "locations × bits = " + std::to_string(counters) + " counters (" +
+                                      std::to_string(counters * 2 / (1024 * 1024)) + " MiB) exceeds the limit of " +
+                                      std::to_string(kMaxCounters) + " counters (256 MiB)"));
+    ok = false;
+  }
   std::uint64_t seed = static_cast<std::uint64_t>(p.get_int("seed"));
   if (seed == 0) seed = ctx().rng().next_u64();
   max_iterations_ = static_cast<std::size_t>(p.get_int("max_iterations"));
@@ -154,19 +164,38 @@ void EpisodicMemoryModule::configure(const Params& p, Diagnostics& diag) {
   codec_ = std::make_unique<sdm::LabelCodec>(bits, k, seed ^ 0xC0DEC0DEC0DEC0DEull);
 }
 
+// A trial's reset clears the agent's tasks and sets its clock back to 0, so the periodic tasks
+// are spawned anew at every start(): each first runs after what is left of its period, counted
+// in ticks that survive the reset, so that a memory kept across trials shorter than its period
+// still decays and consolidates on time (the first trial's first runs come at tick P, as a
+// task's first run always does).
 void EpisodicMemoryModule::start() {
-  if (decay_ticks_ > 0) ctx().spawn(std::make_unique<PeriodicTask>(decay_ticks_, [this] { decay_now(); }));
+  const auto remaining = [](std::int64_t period, std::int64_t since) { return std::max<std::int64_t>(1, period - since); };
+  if (decay_ticks_ > 0)
+    ctx().spawn(std::make_unique<PeriodicTask>(decay_ticks_, [this] { decay_now(); }), remaining(decay_ticks_, since_decay_));
   if (consolidation_ticks_ > 0)
-    ctx().spawn(std::make_unique<PeriodicTask>(consolidation_ticks_, [this] { consolidate_now(); }));
+    ctx().spawn(std::make_unique<PeriodicTask>(consolidation_ticks_, [this] { consolidate_now(); }),
+                remaining(consolidation_ticks_, since_consolidation_));
+}
+
+void EpisodicMemoryModule::decay(std::int64_t ticks) {
+  since_decay_ += ticks;
+  since_consolidation_ += ticks;
 }
 
 void EpisodicMemoryModule::reset() {
   if (!clear_on_reset_) return;
+  // What the trial left pending still reaches the declarative memory before it is forgotten.
+  if (consolidate_to_ != nullptr) consolidate_now();
   memory_->clear();
   ring_.clear();
   vocabulary_.clear();
   known_.clear();
   stored_ = 0;
+  next_id_ = 1;
+  consolidated_ = 0;
+  decays_ = 0;
+  since_decay_ = since_consolidation_ = 0;
   last_ = Recall{};
 }
 
@@ -253,6 +282,7 @@ void EpisodicMemoryModule::receive_cue(const NodeStructure& cue) {
 }
 
 void EpisodicMemoryModule::decay_now() {
+  since_decay_ = 0;
   memory_->scale(decay_factor_);
   ++decays_;
   ctx().emit("memory_decay", [&](Json& d) {
@@ -262,6 +292,7 @@ void EpisodicMemoryModule::decay_now() {
 }
 
 std::size_t EpisodicMemoryModule::consolidate_now() {
+  since_consolidation_ = 0;
   if (consolidate_to_ == nullptr) return 0;
   std::vector<std::vector<std::string>> sent;
   for (auto& e : ring_) {

@@ -47,6 +47,7 @@ class EpisodicMemoryModule final : public Module,
   void configure(const Params& p, Diagnostics& diag) override;
   void start() override;
   void reset() override;
+  void decay(std::int64_t ticks) override;  // counts the ticks towards the next decay and consolidation
   std::string summary() const override;
 
   void receive_broadcast(const Coalition& winner) override;
@@ -94,6 +95,8 @@ class EpisodicMemoryModule final : public Module,
   std::set<std::string> known_;
   std::uint64_t stored_ = 0, next_id_ = 1, consolidated_ = 0;
   std::size_t decays_ = 0;
+  // Ticks since the last decay and consolidation; they survive a reset that keeps the memory.
+  std::int64_t since_decay_ = 0, since_consolidation_ = 0;
   Recall last_;
 };
 
