@@ -88,6 +88,16 @@ void AttentionModule::configure(const Params& p, Diagnostics& diag) {
     if (f.ok() && is_default && !s.seeks.empty())
       f.error(cs[i]["seeks"], f.child("seeks"),
               "a default codelet seeks nothing: it takes the most active node of the CSM");
+    // Learning credits the winning codelet by name, and logs and traces name it: one name, one
+    // codelet (a name left out is made from the kind and the first sought node).
+    if (f.ok())
+      for (const auto& other : specs_)
+        if (other.name == s.name) {
+          const bool named = cs[i]["name"].IsDefined();
+          f.error(named ? cs[i]["name"] : cs[i], named ? f.child("name") : "codelets[" + std::to_string(i) + "]",
+                  "duplicate codelet name '" + s.name + "'" + (named ? "" : " (the name made for it): give it a name"));
+          break;
+        }
     specs_.push_back(std::move(s));
   }
   learning_ = BaseLevelLearning::read(p, "learning", diag);

@@ -106,7 +106,12 @@ void PerceptualAssociativeMemory::configure(const Params& p, Diagnostics& diag) 
       // Both ends are checked (each wrong one is reported), so no short-circuit here.
       const bool good_source = check_node(f, links[i]["source"], "source", src);
       const bool good_sink = check_node(f, links[i]["sink"], "sink", dst);
-      if (good_source && good_sink && !src.empty() && !dst.empty()) initial_.add_link(src, dst, cat, 0.0, w);
+      if (good_source && good_sink && !src.empty() && !dst.empty()) {
+        Link& l = initial_.add_link(src, dst, cat, 0.0, w);
+        // In lida mode a link's activation (what the last wave sent along it) decays like the
+        // nodes'; the passing mode never sets a link's activation.
+        if (mode_ == Mode::Lida) l.act.set_decay(decay);
+      }
     }
   }
   if (expect_list(p, "detectors", diag)) {

@@ -162,6 +162,8 @@ TEST_CASE("PAM lida mode: a detector's excitation spreads up with upscale and do
   CHECK(rig.act("fruit") == 0.0);
   CHECK(rig.act("round") == 0.0);
   CHECK(rig.base("apple") == Approx(0.1));  // base levels do not decay without learning
+  // Links decay like the nodes in this mode: red → apple 0.3 − 2 × 0.1 = 0.1.
+  CHECK(rig.get<lida::PerceptualAssociativeMemory>("pam").nodes().links()[0].act.activation() == Approx(0.1));
 
   // Tick 10, after five decays: red 0.6 − 0.5 = 0.1, the others 0. The detector gives red
   // 0.7; apple 0.5 × 0.7 = 0.35 (total 0.45); fruit 0.5 × 0.45 × 0.8 = 0.18; round 0.2 ×
@@ -173,6 +175,9 @@ TEST_CASE("PAM lida mode: a detector's excitation spreads up with upscale and do
   CHECK(rig.act("round") == Approx(0.045));
   REQUIRE(rec.percepts.size() == 2);
   CHECK(rec.percepts[1].second.find("fruit")->act.activation() == Approx(0.38));
+  // The red → apple link decayed to 0 by tick 8 and carries 0.5 × 0.7 = 0.35 at tick 10 (it
+  // would be 0.3 + 0.35 = 0.65 if links kept what earlier waves gave them).
+  CHECK(rec.percepts[1].second.links()[0].act.activation() == Approx(0.35));
 
   // The step prompt shows the base levels in this mode.
   CHECK_THAT(rig.get<lida::PerceptualAssociativeMemory>("pam").summary(),

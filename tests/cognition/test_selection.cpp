@@ -471,6 +471,12 @@ TEST_CASE("attention: errors in the codelet kinds and the learning map", "[atten
   CHECK_THAT(err("{kind: neighbourhood, seeks: [a], depth: -1}"), Contains("modules[2].params.codelets[0].depth"));
   CHECK_THAT(err("{seeks: [a]}", "\n      learning: {decay: linear}"),
              Contains("modules[2].params.learning: missing required key 'reinforcement'"));
+  // Learning credits the winner by name: two codelets of one name are refused, whether the
+  // name was given or made (a basic and a neighbourhood codelet seeking a are both attend-a).
+  CHECK_THAT(err("{name: x, seeks: [a]}\n        - {name: x, seeks: [b]}"),
+             Contains("bad.yaml:14:18: modules[2].params.codelets[1].name: duplicate codelet name 'x'"));
+  CHECK_THAT(err("{seeks: [a]}\n        - {kind: neighbourhood, seeks: [a]}"),
+             Contains("modules[2].params.codelets[1]: duplicate codelet name 'attend-a' (the name made for it): give it a name"));
 }
 
 // ---------------------------------------------------------------- procedural learning

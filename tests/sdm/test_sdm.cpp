@@ -265,3 +265,15 @@ TEST_CASE("hetero-associative: a word read back from a noisy address", "[sdm]") 
     CHECK_THROWS_AS(m.read_iterated(addrs[0]), std::invalid_argument);
   }
 }
+
+TEST_CASE("a read's sums do not overflow with many saturated locations", "[sdm]") {
+  // 70000 locations of 8 bits, radius 8: every location is active. One write of weight 32767
+  // saturates every counter at ±32767, so each bit's sum is ±70000 × 32767 = ±2,293,690,000,
+  // beyond a 32-bit integer (2,147,483,647): the word must still read back exactly.
+  Memory m(Config{70000, 8, 8, 8, 5});
+  const BitVector word = BitVector::from_string("10110010");
+  REQUIRE(m.write(word, word, 32767) == 70000);
+  const auto r = m.read(word);
+  CHECK(r.active == 70000);
+  CHECK(r.word == word);
+}

@@ -13,7 +13,13 @@
 //     decay: linear        # linear | exponential | none: how the base level falls per tick
 //     decay_rate: 0.0      # per tick
 //
-// An absent map means no learning: the base level stays as configured.
+// An absent map means no learning: the base level stays as configured. The sigmoid excite
+// cannot start from 0 (0 is taken as 1e-12, σ⁻¹ = −27.6): give an element that learns by it a
+// base level above 0.
+//
+// A module learns only from the signal it is connected to (the global workspace's listeners,
+// or action selection's): with a `learning` map but no such connection, the base levels only
+// decay. lida-cpp does not check that wiring yet.
 
 #include <cstdint>
 #include <memory>

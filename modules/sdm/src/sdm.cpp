@@ -161,7 +161,8 @@ std::size_t Memory::write(const BitVector& address, const BitVector& word, int w
 ReadResult Memory::read(const BitVector& address) const {
   const auto active = active_locations(address);
   const std::size_t n = config_.word_bits;
-  std::vector<std::int32_t> sum(n, 0);
+  // 64-bit sums: up to 32767 per active location, and a memory may have millions of them.
+  std::vector<std::int64_t> sum(n, 0);
   for (std::size_t l : active) {
     const Counter* c = &counters_[l * n];
     for (std::size_t i = 0; i < n; ++i) sum[i] += c[i];

@@ -53,6 +53,9 @@ class AttentionModule final : public Module, public BroadcastListener {
   static Manifest manifest();
   void configure(const Params& p, Diagnostics& diag) override;
   void start() override;
+  // A trial's reset frees the codelet tasks (the agent clears its tasks); the learned base
+  // levels stay, and start() spawns the codelets again with them.
+  void reset() override { codelets_.clear(); }
   void decay(std::int64_t ticks) override;
   std::string summary() const override;
   void receive_broadcast(const Coalition& winner) override;
