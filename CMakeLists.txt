@@ -21,6 +21,7 @@ set(LIDA_EXCLUDE "" CACHE STRING "Component folders (names under modules/, world
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(LidaWarnings)
 include(LidaDependencies)
+include(LidaBuildSpeed)
 include(LidaModule)
 include(LidaPlugin)
 include(GNUInstallDirs)
@@ -34,6 +35,7 @@ if(LIDA_BUILD_TESTS)
   enable_testing()
 endif()
 
+lida_setup_pch()
 foreach(dir framework experiment viewer modules worlds agents builtins cli python tests)
   if(NOT LIDA_BUILD_FRAMEWORK AND dir MATCHES "^(framework|experiment|viewer|agents|builtins|cli|python)$")
     continue()
@@ -46,3 +48,5 @@ foreach(dir framework experiment viewer modules worlds agents builtins cli pytho
     add_subdirectory(${dir})
   endif()
 endforeach()
+# Every target above reuses a precompiled header of the heavy third-party headers.
+lida_apply_pch(${CMAKE_CURRENT_SOURCE_DIR})

@@ -89,6 +89,11 @@ int cmd_run(const RunOptions& o, std::istream& in, std::ostream& out, std::ostre
     err << "--trace-world requires --trace or --view\nRun with --help for more information.\n";
     return 2;
   }
+  // Before anything is loaded or written.
+  if (o.view && !viewer::viewer_page_available()) {
+    err << "lida: --view: " << viewer::kViewerPageLeftOut << "\n";
+    return 1;
+  }
   Registry reg = make_registry();
   AgentConfig cfg = load_agent_config(o.agent, overrides_from(o), reg);
   parse_log_options(o.logs).apply_to(cfg.logging.levels);

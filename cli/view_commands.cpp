@@ -137,6 +137,7 @@ void write_screenshot(const ViewOptions& o, const viewer::TraceFile& trace, cons
 
 int run_view(const ViewOptions& o, std::ostream& out) {
   if (o.out.empty() && o.screenshot.empty()) throw ConfigError("lida view: give --out PAGE.html, --screenshot PICTURE.png or both");
+  if (!viewer::viewer_page_available()) throw RuntimeError(std::string("lida view: ") + viewer::kViewerPageLeftOut);
   const viewer::TraceFile trace = viewer::read_trace_file(o.trace);
   const std::string page = viewer::viewer_page(page_options(trace, o.trace));
   if (!o.screenshot.empty()) write_screenshot(o, trace, page);

@@ -1,8 +1,8 @@
 # Fuzz targets for the loaders of agent, experiment and sweep files (docs/testing.md, "Fuzzing").
 # With -DLIDA_FUZZ=ON (clang): one libFuzzer target per loader, lida_fuzz_<loader>, and its seed
-# corpus copied from config/ into the build folder at build time. In any other build: one
-# ctest per loader that runs tests/fuzz/regressions/<loader> and the same config/ files through
-# the same target code once (no libFuzzer needed).
+# corpus copied from config/ into the build folder at build time. In every build: one ctest per
+# loader that runs tests/fuzz/regressions/<loader> and the same config/ files through the same
+# target code once (lida_fuzz_replay_<loader>, with a plain main; no libFuzzer needed).
 if(NOT TARGET lida_builtins OR NOT TARGET lida_experiment)
   return()
 endif()
@@ -20,8 +20,17 @@ foreach(entry ${lida_fuzz_loaders_list})
   list(GET parts 1 enumerator)
   list(GET parts 2 seeds)
   set(regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${loader})
+  set(targets lida_fuzz_replay_${loader})
+  add_executable(lida_fuzz_replay_${loader} fuzz_target.cpp replay_main.cpp)
+  set(inputs ${PROJECT_SOURCE_DIR}/config/${seeds})
+  if(EXISTS ${regressions})
+    list(PREPEND inputs ${regressions})
+  endif()
+  add_test(NAME "fuzz: the ${loader} loader takes its regression inputs and config/${seeds} cleanly"
+           COMMAND lida_fuzz_replay_${loader} ${inputs})
   if(LIDA_FUZZ)
     set(target lida_fuzz_${loader})
+    list(APPEND targets ${target})
     add_executable(${target} fuzz_target.cpp)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)
     set(corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus/${loader})
@@ -31,17 +40,10 @@ foreach(entry ${lida_fuzz_loaders_list})
       COMMAND ${CMAKE_COMMAND} -E copy_if_different ${seed_files} ${corpus}
       COMMENT "Seed corpus of ${target} from config/${seeds}"
       VERBATIM)
-  else()
-    set(target lida_fuzz_replay_${loader})
-    add_executable(${target} fuzz_target.cpp replay_main.cpp)
-    set(inputs ${PROJECT_SOURCE_DIR}/config/${seeds})
-    if(EXISTS ${regressions})
-      list(PREPEND inputs ${regressions})
-    endif()
-    add_test(NAME "fuzz: the ${loader} loader takes its regression inputs and config/${seeds} cleanly"
-             COMMAND ${target} ${inputs})
   endif()
-  target_compile_definitions(${target} PRIVATE LIDA_FUZZ_LOADER=${enumerator})
-  target_link_libraries(${target} PRIVATE lida_fuzz_loaders)
-  lida_target_defaults(${target})
+  foreach(target ${targets})
+    target_compile_definitions(${target} PRIVATE LIDA_FUZZ_LOADER=${enumerator})
+    target_link_libraries(${target} PRIVATE lida_fuzz_loaders)
+    lida_target_defaults(${target})
+  endforeach()
 endforeach()

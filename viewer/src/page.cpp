@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <lida/error.hpp>
+
 namespace lida::viewer {
 namespace detail {
 // viewer/build.mjs: the page with its scripts and styles, in parts.
@@ -43,7 +45,10 @@ void append_script_json(std::string& out, std::string_view json) {
 
 }  // namespace
 
+bool viewer_page_available() { return detail::kPageTemplateParts > 0; }
+
 std::string viewer_page(const PageOptions& options) {
+  if (!viewer_page_available()) throw RuntimeError(kViewerPageLeftOut);
   std::string page_template;
   for (std::size_t i = 0; i < detail::kPageTemplateParts; ++i) page_template.append(detail::kPageTemplate[i]);
   const std::string title = html_escape(options.title);

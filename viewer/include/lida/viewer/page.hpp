@@ -20,7 +20,16 @@ struct PageOptions {
   bool live = false;
 };
 
-// The page's HTML. Every line of trace_lines must be a JSON value (read_trace_file checks
+// Whether this lida holds the page: a build configured without Node.js or the viewer's
+// libraries (viewer/CMakeLists.txt, LIDA_VIEWER_PAGE) leaves it out.
+bool viewer_page_available();
+
+// What a build without the page says when it is asked for one.
+inline constexpr const char* kViewerPageLeftOut =
+    "this lida was built without the viewer page (Node.js or viewer/node_modules was missing when it was "
+    "configured): run tools/setup.sh, which installs them, then tools/build.sh";
+
+// The page's HTML (a RuntimeError when !viewer_page_available()). Every line of trace_lines must be a JSON value (read_trace_file checks
 // it); the page refuses none, but one that is not JSON leaves it without a trace.
 std::string viewer_page(const PageOptions& options);
 
