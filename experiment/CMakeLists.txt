@@ -23,8 +23,6 @@ target_include_directories(lida_experiment PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(lida_experiment PUBLIC lida::framework)
-# Where plot_script_dirs() finds the source tree's tools/plots.
-target_compile_definitions(lida_experiment PRIVATE LIDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 lida_target_defaults(lida_experiment)
 # MPI stays private to the library (only src/distributed.cpp includes mpi.h), so nothing that
 # links it, in tree or installed, needs MPI's headers.
@@ -38,3 +36,5 @@ install(TARGETS lida_experiment EXPORT lidaTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/lida DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The sweep's plot script, for an installed lida (plot_script_dirs() looks in share/lida/plots).
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plots/sweep.py DESTINATION ${CMAKE_INSTALL_DATADIR}/lida/plots)

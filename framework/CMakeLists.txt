@@ -1,6 +1,7 @@
 add_library(lida_framework SHARED
   src/activation.cpp
   src/agent.cpp
+  src/bundled_files.cpp
   src/config.cpp
   src/error.cpp
   src/events.cpp
@@ -32,6 +33,15 @@ target_compile_features(lida_framework PUBLIC cxx_std_20)
 target_link_libraries(lida_framework PUBLIC yaml-cpp spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE ${CMAKE_DL_LIBS})
 lida_target_defaults(lida_framework)
+# Where bundled_files.cpp finds the shipped files: the build tree's sources when the library is
+# the build tree's own, else the data directory relative to the installed library directory.
+# The build tree's library directory is compared as a string (an installed lida does not even
+# look at it), so it is spelled with its symbolic links resolved, as the library finds itself.
+file(RELATIVE_PATH lida_data_dir_from_libdir ${CMAKE_INSTALL_FULL_LIBDIR} ${CMAKE_INSTALL_FULL_DATADIR}/lida)
+file(MAKE_DIRECTORY ${CMAKE_LIBRARY_OUTPUT_DIRECTORY})
+file(REAL_PATH ${CMAKE_LIBRARY_OUTPUT_DIRECTORY} lida_build_library_dir)
+set_source_files_properties(src/bundled_files.cpp PROPERTIES COMPILE_DEFINITIONS
+  "LIDA_BUILD_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";LIDA_BUILD_LIBRARY_DIR=\"${lida_build_library_dir}\";LIDA_DATA_DIR_FROM_LIBDIR=\"${lida_data_dir_from_libdir}\"")
 # Installation: headers, the library and a CMake package, so that a plugin builds out of
 # tree with find_package(lida) and lida_add_plugin().
 include(CMakePackageConfigHelpers)

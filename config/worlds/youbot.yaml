@@ -14,9 +14,9 @@ ticks:
 world:
   type: youbot
   params:
-    # Relative paths are looked up against this file's directory, the current directory,
-    # then worlds/youbot/urdf (and share/lida/youbot when installed).
-    urdf: ../../worlds/youbot/urdf/youbot_arm.urdf
+    # Relative paths are looked up against this file's directory, the current directory, then
+    # the bundled files (worlds/youbot/urdf; share/lida/youbot when installed).
+    urdf: youbot_arm.urdf
     dt: 0.004166666666666667     # s, at most 1/240
     substeps_per_tick: 4
     solver_iterations: 50

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <system_error>
 
+#include "lida/bundled_files.hpp"
 #include "lida/error.hpp"
 #include "lida/experiment/process.hpp"
 
@@ -15,11 +16,8 @@ namespace fs = std::filesystem;
 std::vector<std::string> plot_script_dirs(const std::vector<std::string>& extra) {
   std::vector<std::string> dirs = extra;
   if (const char* env = std::getenv("LIDA_PLOTS_DIR"); env != nullptr && *env != '\0') dirs.emplace_back(env);
-  // The source tree's tools/plots, known when the library is built (CMake defines it).
-  dirs.push_back((fs::path(LIDA_SOURCE_DIR) / "tools" / "plots").lexically_normal().string());
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) dirs.push_back((exe.parent_path() / ".." / "share" / "lida" / "plots").lexically_normal().string());
+  // The bundled scripts: the source tree's tools/plots in a build tree, share/lida/plots installed.
+  if (const std::string bundled = bundled_path("plots", "tools/plots"); !bundled.empty()) dirs.push_back(bundled);
   return dirs;
 }
 

@@ -1,5 +1,6 @@
 #include "lida/plugin.hpp"
 
+#include "lida/bundled_files.hpp"
 #include "lida/files.hpp"
 
 #include <dlfcn.h>
@@ -23,12 +24,6 @@ PluginLibrary::~PluginLibrary() {
 
 namespace {
 
-std::string executable_dir() {
-  std::error_code ec;
-  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string() : exe.parent_path().string();
-}
-
 bool is_elf(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   char magic[4] = {};
@@ -50,8 +45,10 @@ std::vector<std::string> plugin_search_dirs() {
       start = end + 1;
     }
   }
-  const std::string exe = executable_dir();
-  if (!exe.empty()) dirs.push_back((fs::path(exe) / ".." / "lib" / "lida" / "plugins").lexically_normal().string());
+  // The built plugins beside the framework library: <build>/lib/lida/plugins in a build tree,
+  // <prefix>/<libdir>/lida/plugins installed (for the lida command and the Python package alike).
+  const std::string lib = framework_library_dir();
+  if (!lib.empty()) dirs.push_back((fs::path(lib) / "lida" / "plugins").lexically_normal().string());
   return dirs;
 }
 
@@ -133,7 +130,7 @@ std::vector<std::string> load_plugin_path(Registry& registry) {
   const char* env = std::getenv("LIDA_PLUGIN_PATH");
   if (env == nullptr) return skipped;
   const auto dirs = plugin_search_dirs();
-  const std::size_t n_env = dirs.size() - (executable_dir().empty() ? 0 : 1);
+  const std::size_t n_env = dirs.size() - (framework_library_dir().empty() ? 0 : 1);
   for (std::size_t i = 0; i < n_env; ++i) {
     std::error_code ec;
     if (!fs::is_directory(dirs[i], ec)) continue;

@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
+#include <lida/bundled_files.hpp>
 #include <lida/plugin.hpp>
 #include <lida/youbot/body_schema.hpp>
 #include <lida/youbot/probe_plan.hpp>
+#include <lida/youbot/urdf_lookup.hpp>
 
 namespace lida {
 
@@ -322,7 +325,9 @@ Manifest LiftSensoryMotorSystem::manifest() {
       .param_double("eta", 1.0, 0.01, 10.0, "η for eta_policy: fixed")
       .param_double("theta", 6.0, 0.0, 100.0, "θ of Eq. 6")
       .param_double("error_threshold", 0.0, 0.0, 1.0, "errors at most this large are not counted in the memory", "m")
-      .param_string("urdf", "", "the agent's body schema: the arm's URDF (\"\": the bundled youBot arm)")
+      .param_string("urdf", "",
+                    "the agent's body schema: the arm's URDF (\"\": the bundled youBot arm; a relative path is looked "
+                    "up as the youbot world's urdf is)")
       .param_doubles("arm_base", list(body.arm_base), -100.0, 100.0, "believed arm base position", "m")
       .param_string("tip_link", body.tip_link, "the link the tip is fixed to")
       .param_doubles("tip_offset", list(body.tip_offset), -10.0, 10.0, "the tip in the tip link", "m")
@@ -382,7 +387,32 @@ void LiftSensoryMotorSystem::configure(const Params& p, Diagnostics& diag) {
     return youbot::Vec3{v[0], v[1], v[2]};
   };
   youbot::BodySchema schema;
-  schema.urdf_path = p.get_string("urdf");
+  {
+    // "" is the bundled arm; a relative path is looked up as the youbot world's `urdf` is.
+    const std::string ref = p.get_string("urdf");
+    // The file that set it; for an override (a mark with no line: its "file" is the --set
+    // text), the file being loaded.
+    const SourceMark set_by = p.mark("urdf");
+    std::string file = set_by.line > 0 ? set_by.file : std::string();
+    if (file.empty() && p.origin().line > 0) file = p.origin().file;
+    std::string base;
+    if (!file.empty()) base = std::filesystem::path(file).parent_path().string();
+    if (!file.empty() && base.empty()) base = ".";
+    const std::string bundled = bundled_path(youbot::kInstalledDataFolder, youbot::kSourceUrdfFolder);
+    std::vector<std::string> tried;
+    schema.urdf_path =
+        youbot::find_urdf(ref, base, bundled.empty() ? std::vector<std::string>{} : std::vector<std::string>{bundled}, tried);
+    if (schema.urdf_path.empty()) {
+      std::string list;
+      for (const std::string& t : tried) list += (list.empty() ? "" : ", ") + t;
+      const std::string where =
+          !list.empty() ? "tried " + list
+                        : "the bundled youBot files' folder " +
+                              (bundled.empty() ? std::string("share/lida/youbot") : bundled) + " is missing";
+      diag.add(p.error("urdf", "no URDF file '" + (ref.empty() ? std::string(youbot::kBundledUrdfName) : ref) + "' (" +
+                                   where + ")"));
+    }
+  }
   schema.arm_base = vec3("arm_base");
   schema.tip_link = p.get_string("tip_link");
   schema.tip_offset = vec3("tip_offset");

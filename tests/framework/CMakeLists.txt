@@ -47,6 +47,7 @@ add_executable(lida_framework_tests
   test_validate.cpp
   test_new_plugin.cpp
   test_agent_inputs.cpp
+  test_bundled_files.cpp
   support.cpp)
 target_link_libraries(lida_framework_tests PRIVATE lida_cli_lib lida_catch_main)
 target_compile_definitions(lida_framework_tests PRIVATE
@@ -55,6 +56,7 @@ target_compile_definitions(lida_framework_tests PRIVATE
   LIDA_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures"
   LIDA_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   LIDA_PLUGIN_DIR="${LIDA_PLUGIN_OUTPUT_DIR}"
+  LIDA_LIBRARY_DIR="$<TARGET_FILE_DIR:lida_framework>"
   LIDA_NEW_PLUGIN_DIR="${lida_new_plugin_dir}"
   LIDA_NEW_PLUGIN_LIB="$<TARGET_FILE:newplugin_sample>")
 add_dependencies(lida_framework_tests lida demo_pilot lida_fixture_duplicate lida_fixture_bad_version lida_fixture_no_entry

@@ -1,7 +1,7 @@
 if(NOT TARGET lida_framework OR NOT TARGET lida_mod_lift_sms)
   return()
 endif()
-add_executable(lida_lift_sms_tests test_lift_model.cpp test_lift_eta.cpp)
+add_executable(lida_lift_sms_tests test_lift_model.cpp test_lift_eta.cpp test_lift_urdf.cpp)
 target_link_libraries(lida_lift_sms_tests PRIVATE lida_builtins lida_catch_main lida_mod_lift_sms)
 target_compile_definitions(lida_lift_sms_tests PRIVATE LIDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 lida_target_defaults(lida_lift_sms_tests)

@@ -31,7 +31,7 @@ std::string world_with_urdf(const std::string& name, const std::string& from, co
   const std::string urdf = temp_dir() + "/" + name + ".urdf";
   write_text(urdf, replaced(read_text(source_path("worlds/youbot/urdf/youbot_arm.urdf")), from, to));
   const std::string world = temp_dir() + "/" + name + ".yaml";
-  write_text(world, replaced(read_text(source_path("config/worlds/youbot.yaml")), "../../worlds/youbot/urdf/youbot_arm.urdf", urdf));
+  write_text(world, replaced(read_text(source_path("config/worlds/youbot.yaml")), "urdf: youbot_arm.urdf", "urdf: " + urdf));
   return world;
 }
 
@@ -69,8 +69,8 @@ TEST_CASE("a finger joint listed twice is an error at the list or at the overrid
   write_text(world, replaced(read_text(source_path("config/worlds/youbot.yaml")),
                              "finger_joints: [gripper_finger_joint_l, gripper_finger_joint_r]",
                              "finger_joints: [gripper_finger_joint_l, gripper_finger_joint_l]"));
-  // urdf: is relative to the world file's folder
-  write_text(world, replaced(read_text(world), "../../worlds/youbot/urdf/youbot_arm.urdf", source_path("worlds/youbot/urdf/youbot_arm.urdf")));
+  // the bundled URDF by its absolute path (a copy of the world file elsewhere finds it by name too)
+  write_text(world, replaced(read_text(world), "urdf: youbot_arm.urdf", "urdf: " + source_path("worlds/youbot/urdf/youbot_arm.urdf")));
   const std::string in_file = "lida: configuration error:\n  " + world +
                               ":35:47: world.params.gripper.finger_joints[1]: joint 'gripper_finger_joint_l' is listed "
                               "twice (also gripper.finger_joints[0])\n";
@@ -87,4 +87,19 @@ TEST_CASE("a finger joint listed twice is an error at the list or at the overrid
     CHECK(set_error.exit_code == 2);
     CHECK(set_error.err == by_set);
   }
+}
+
+TEST_CASE("a URDF that is found nowhere is an error listing every path tried, an override's against the world file", "[youbot][world][config][inputs]") {
+  // Run from the source tree's root: the world file's folder, the current directory, then the
+  // bundled folders.
+  const auto r = run_lida("validate config/worlds/youbot.yaml --set world.params.urdf=robots/none.urdf");
+  CHECK(r.exit_code == 2);
+  CHECK(r.err == "lida: configuration error:\n  --set[0] world.params.urdf=robots/none.urdf: world.params.urdf: no URDF file "
+                 "'robots/none.urdf' (tried config/worlds/robots/none.urdf, robots/none.urdf, " +
+                     source_path("worlds/youbot/urdf/robots/none.urdf") + ", " +
+                     source_path("worlds/youbot/scripts/robots/none.urdf") + ")\n");
+  // The shipped world file names the bundled arm, which any copy of it finds.
+  const std::string copy = temp_dir() + "/copied_world.yaml";
+  write_text(copy, read_text(source_path("config/worlds/youbot.yaml")));
+  CHECK(run_lida("validate '" + copy + "'").exit_code == 0);
 }

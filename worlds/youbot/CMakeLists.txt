@@ -39,9 +39,6 @@ if(TARGET lida_framework)
     SOURCES adapter/src/world_adapter.cpp adapter/src/world_config_reader.cpp adapter/src/probe_tool.cpp
     LIBS lida_youbot
     INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/adapter/include)
-  target_compile_definitions(lida_mod_youbot_world PRIVATE
-    LIDA_YOUBOT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-    LIDA_YOUBOT_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/lida/youbot")
 
   # Physics steps per second through the adapter against YoubotWorld::advance().
   add_executable(youbot_world_bench apps/youbot_world_bench.cpp)

@@ -49,7 +49,8 @@ std::shared_ptr<PluginLibrary> load_plugin(Registry& registry, const std::string
 // returned is one line for each, naming the file and why.
 std::vector<std::string> load_plugin_path(Registry& registry);
 
-// Directories listed in LIDA_PLUGIN_PATH (colon-separated) and the built-in plugin dir.
+// Directories listed in LIDA_PLUGIN_PATH (colon-separated) and the built plugins' directory,
+// lida/plugins beside the framework library (framework_library_dir()).
 std::vector<std::string> plugin_search_dirs();
 
 }  // namespace lida

@@ -12,7 +12,8 @@ add_library(lida_youbot_model
   src/body_schema.cpp
   src/config.cpp
   src/kinematics.cpp
-  src/probe_plan.cpp)
+  src/probe_plan.cpp
+  src/urdf_lookup.cpp)
 add_library(lida::youbot_model ALIAS lida_youbot_model)
 target_include_directories(lida_youbot_model PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

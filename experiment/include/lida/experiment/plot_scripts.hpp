@@ -9,8 +9,9 @@
 
 namespace lida {
 
-// Where plot scripts are looked for: the request's plot_dirs, $LIDA_PLOTS_DIR, the source
-// tree's tools/plots (known at compile time), and share/lida/plots next to the binary.
+// Where plot scripts are looked for: the request's plot_dirs, $LIDA_PLOTS_DIR, then the bundled
+// scripts: the source tree's tools/plots in a build tree, <prefix>/share/lida/plots for an
+// installed lida (lida::bundled_path).
 std::vector<std::string> plot_script_dirs(const std::vector<std::string>& extra);
 
 // The interpreter for plot scripts: `requested` if given, else $LIDA_PYTHON, else /usr/bin/python3.

@@ -10,9 +10,11 @@
 #include <system_error>
 #include <vector>
 
+#include <lida/bundled_files.hpp>
 #include <lida/world_tool.hpp>
 
 #include "lida/youbot/probe.hpp"
+#include "lida/youbot/urdf_lookup.hpp"
 #include "lida/youbot/world_adapter.hpp"
 
 namespace lida::youbot {
@@ -27,11 +29,23 @@ void plot_probe(const std::string& script_name, const std::vector<std::string>& 
                 std::vector<WorldToolPlot>& plots, std::ostream& err) {
   const std::string script = find_youbot_data_file(script_name);
   if (script.empty()) {
+    std::string where;
+    for (const std::string& dir : youbot_data_dirs()) where += (where.empty() ? "" : ", ") + dir;
+    if (where.empty()) where = bundled_path(kInstalledDataFolder, kSourceScriptsFolder) + ", which is missing";
     err << "lida world probe: " << fs::path(png).filename().string() << " not written: " << script_name
-        << " not found (looked in worlds/youbot/scripts and share/lida/youbot)\n";
+        << " not found (looked in " << where << ")\n";
     return;
   }
   plots.push_back(WorldToolPlot{script, script_args, png});
+}
+
+// A path as the probe's first line shows it: relative when it lies under the current directory.
+std::string shown_path(const std::string& path) {
+  std::error_code ec;
+  const fs::path cwd = fs::current_path(ec);
+  if (ec || cwd.empty()) return path;
+  const std::string prefix = (cwd / "").string();
+  return path.rfind(prefix, 0) == 0 ? path.substr(prefix.size()) : path;
 }
 
 class ProbeTool final : public WorldTool {
@@ -88,7 +102,7 @@ class ProbeTool final : public WorldTool {
       }
     }
 
-    out << "probe of " << r.file << " (" << config.urdf_path << "), dt " << config.physics.dt << " s x "
+    out << "probe of " << r.file << " (" << shown_path(config.urdf_path) << "), dt " << config.physics.dt << " s x "
         << config.physics.substeps_per_tick << " per tick, " << config.physics.solver_iterations
         << " solver iterations\n";
     out << format_probe_table(report);

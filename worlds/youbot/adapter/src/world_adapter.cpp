@@ -70,8 +70,8 @@ Manifest YoubotLidaWorld::manifest() {
                          "from a URDF. Channels: docs/youbot_world.md.")
       .param_string("urdf", std::string(),
                     "robot description (URDF); a relative path is looked up against the directory of the file "
-                    "that sets it, the current directory, then the bundled worlds/youbot/urdf; empty: the bundled "
-                    "youbot_arm.urdf")
+                    "that sets it, the current directory, then the bundled files (worlds/youbot/urdf in the source tree, "
+                    "share/lida/youbot installed); empty: the bundled youbot_arm.urdf")
       .param_double("dt", d.physics.dt, 0.0, kMaxDt, "physics step; must be in (0, 1/240]", "s")
       .param_int("substeps_per_tick", d.physics.substeps_per_tick, 1, 1000,
                  "physics steps per agent tick (one tick lasts dt × substeps_per_tick)", "steps")

@@ -9,11 +9,13 @@
 #include <map>
 #include <system_error>
 
+#include <lida/bundled_files.hpp>
 #include <lida/fields.hpp>
 #include <lida/format.hpp>
 #include <lida/messages.hpp>
 
 #include "lida/youbot/arm_model.hpp"
+#include "lida/youbot/urdf_lookup.hpp"
 
 namespace lida::youbot {
 namespace {
@@ -204,25 +206,15 @@ std::string directory_of(const std::string& file) {
   return dir.empty() ? std::string(".") : dir.string();
 }
 
-std::string exe_dir() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string() : exe.parent_path().string();
-}
-
 }  // namespace
 
 std::vector<std::string> youbot_data_dirs() {
-  std::vector<std::string> candidates{std::string(LIDA_YOUBOT_SOURCE_DIR) + "/urdf",
-                                      std::string(LIDA_YOUBOT_SOURCE_DIR) + "/scripts"};
-  if (const std::string dir = exe_dir(); !dir.empty()) candidates.push_back(dir + "/../share/lida/youbot");
-  candidates.emplace_back(LIDA_YOUBOT_INSTALL_DATADIR);
   std::vector<std::string> out;
-  for (const std::string& c : candidates) {
+  for (const char* source : {kSourceUrdfFolder, kSourceScriptsFolder}) {
+    const std::string dir = bundled_path(kInstalledDataFolder, source);
     std::error_code ec;
-    if (!fs::is_directory(c, ec)) continue;
-    const std::string canonical = fs::weakly_canonical(c, ec).string();
-    if (std::find(out.begin(), out.end(), canonical) == out.end()) out.push_back(canonical);
+    if (dir.empty() || !fs::is_directory(dir, ec)) continue;
+    if (std::find(out.begin(), out.end(), dir) == out.end()) out.push_back(dir);
   }
   return out;
 }
@@ -237,24 +229,7 @@ std::string find_youbot_data_file(const std::string& name) {
 }
 
 std::string resolve_urdf_path(const std::string& ref, const std::string& base_dir, std::vector<std::string>& tried) {
-  std::vector<fs::path> candidates;
-  if (ref.empty()) {
-    candidates.emplace_back(WorldConfig::default_urdf_path());
-    for (const std::string& dir : youbot_data_dirs()) candidates.push_back(fs::path(dir) / "youbot_arm.urdf");
-  } else if (fs::path(ref).is_absolute()) {
-    candidates.emplace_back(ref);
-  } else {
-    if (!base_dir.empty()) candidates.push_back(fs::path(base_dir) / ref);
-    candidates.emplace_back(ref);
-    for (const std::string& dir : youbot_data_dirs()) candidates.push_back(fs::path(dir) / ref);
-  }
-  for (const fs::path& c : candidates) {
-    std::error_code ec;
-    if (std::find(tried.begin(), tried.end(), c.string()) != tried.end()) continue;
-    tried.push_back(c.string());
-    if (fs::is_regular_file(c, ec)) return c.lexically_normal().string();
-  }
-  return {};
+  return find_urdf(ref, base_dir, youbot_data_dirs(), tried);
 }
 
 WorldConfig world_config_from_params(const Params& params, Diagnostics& diag) {
@@ -262,15 +237,27 @@ WorldConfig world_config_from_params(const Params& params, Diagnostics& diag) {
   WorldConfig config = reader.read();
 
   const std::string ref = params.get_string("urdf");
-  std::string base = directory_of(params.mark("urdf").file);
-  if (base.empty()) base = directory_of(params.origin().file);
+  // The directory of the file that set it; for an override (a mark with no line: its "file" is
+  // the --set text), the file being loaded.
+  const SourceMark set_by = params.mark("urdf");
+  std::string base = set_by.line > 0 ? directory_of(set_by.file) : std::string();
+  if (base.empty() && params.origin().line > 0) base = directory_of(params.origin().file);
   std::vector<std::string> tried;
   config.urdf_path = resolve_urdf_path(ref, base, tried);
   if (config.urdf_path.empty()) {
     std::string list;
     for (const std::string& t : tried) list += (list.empty() ? "" : ", ") + t;
-    diag.add(params.error("urdf", "no URDF file '" + (ref.empty() ? std::string("youbot_arm.urdf") : ref) +
-                                      "' (tried " + list + ")"));
+    std::vector<std::string> why;
+    if (!list.empty()) why.push_back("tried " + list);
+    if (youbot_data_dirs().empty()) {
+      const std::string bundled = bundled_path(kInstalledDataFolder, kSourceUrdfFolder);
+      why.push_back("the bundled youBot files' folder " + (bundled.empty() ? std::string("share/lida/youbot") : bundled) +
+                    " is missing");
+    }
+    std::string where;
+    for (const std::string& w : why) where += (where.empty() ? " (" : "; ") + w;
+    if (!where.empty()) where += ")";
+    diag.add(params.error("urdf", "no URDF file '" + (ref.empty() ? std::string(kBundledUrdfName) : ref) + "'" + where));
     for (const std::string& m : validate(config))
       if (m.rfind("urdf_path:", 0) != 0) reader.report(m);
     return config;

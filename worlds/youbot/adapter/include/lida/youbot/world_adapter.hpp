@@ -27,9 +27,10 @@ namespace lida::youbot {
 // when none were added.
 WorldConfig world_config_from_params(const Params& params, Diagnostics& diag);
 
-// Where the bundled files (youbot_arm.urdf, plot_pose.py) may be: the source tree's
-// worlds/youbot/{urdf,scripts}, then <dir of the running binary>/../share/lida/youbot, then
-// the configured install prefix's share/lida/youbot. Existing directories only.
+// Where the bundled files (youbot_arm.urdf, plot_pose.py) are: the source tree's
+// worlds/youbot/{urdf,scripts} in a build tree, <prefix>/share/lida/youbot for an installed
+// lida (found from the framework library's location, lida::bundled_path, so an installed lida
+// never reads its source tree). Existing directories only.
 std::vector<std::string> youbot_data_dirs();
 // The first existing `name` in youbot_data_dirs(), or "".
 std::string find_youbot_data_file(const std::string& name);

@@ -122,7 +122,9 @@ struct WorldConfig {
   FaultConfig faults;
   std::uint64_t seed = 1;                    ///< seeds the sensor noise
 
-  /// Absolute path of the bundled youBot URDF.
+  /// Absolute path of the bundled youBot URDF in the source tree this library was built from:
+  /// the standalone library's default. lida's world and agents find the bundled arm with
+  /// find_urdf (urdf_lookup.hpp), which an installed lida points at share/lida/youbot.
   static std::string default_urdf_path();
 };
 
