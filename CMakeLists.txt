@@ -46,3 +46,6 @@ foreach(dir framework experiment viewer modules worlds agents builtins cli pytho
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# The Debian package (cpack -G DEB; docs/install.md).
+include(LidaPackage)
