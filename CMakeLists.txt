@@ -50,3 +50,6 @@ foreach(dir framework experiment viewer modules worlds agents builtins cli pytho
 endforeach()
 # Every target above reuses a precompiled header of the heavy third-party headers.
 lida_apply_pch(${CMAKE_CURRENT_SOURCE_DIR})
+
+# The Debian package (cpack -G DEB; docs/install.md).
+include(LidaPackage)
