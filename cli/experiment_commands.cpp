@@ -27,12 +27,12 @@ int run_experiment_command(const ExperimentOptions& o, std::ostream& out, std::o
       return 2;
     }
     // Before anything else, on the main thread: only this thread will talk to the other ranks.
-    start_mpi();
+    start_mpi(std::chrono::seconds(o.rank_timeout));
   }
   Registry registry = command_registry();
-  return run_interruptible([&](const std::atomic<bool>* stop) {
+  return run_interruptible([&](const std::atomic<bool>* stop, const std::atomic<int>* signal) {
     ExperimentRequest req;
-    fill_request(req, o, stop, err);
+    fill_request(req, o, stop, signal, err);
     req.strict = o.strict;
     req.trace_trials = o.trace_trials;
     req.trace_world = o.trace_world;

@@ -26,9 +26,9 @@ void add_rank_timeout_option(CLI::App& sub, RunOptions& o, CLI::Option* mpi_flag
   // At most a day: a rank silent for longer is lost by any measure, and the deadline arithmetic
   // stays far from overflow.
   sub.add_option("--rank-timeout", o.rank_timeout,
-                 "with --mpi: seconds rank 0 waits for a word from another rank (each sends a heartbeat every "
-                 "second) before it takes that rank for stopped, hung or lost, keeps the completed trials and "
-                 "ends the job with exit 1 (default " +
+                 "with --mpi: seconds a rank waits for a word from another (rank 0 from each rank, the others "
+                 "from rank 0, every rank in MPI_Init; each sends a heartbeat every second) before it takes it for "
+                 "stopped, hung or lost and ends the job with exit 1, rank 0 keeping the completed trials (default " +
                      std::to_string(mpi::kDefaultRankTimeout.count()) + "; docs/cluster.md)")
       ->check(integer_in(1, 86400))
       ->needs(mpi_flag);
@@ -49,7 +49,7 @@ Registry command_registry() {
   return registry;
 }
 
-int run_interruptible(const std::function<int(const std::atomic<bool>* stop)>& body) {
+int run_interruptible(const std::function<int(const std::atomic<bool>* stop, const std::atomic<int>* signal)>& body) {
   g_stop = false;
   g_signal = 0;
   auto previous_int = std::signal(SIGINT, on_run_signal);
@@ -60,14 +60,13 @@ int run_interruptible(const std::function<int(const std::atomic<bool>* stop)>& b
   };
   int code = 1;
   try {
-    code = body(&g_stop);
+    code = body(&g_stop, &g_signal);
   } catch (...) {
     restore();
     throw;
   }
   restore();
-  // Stopped by SIGTERM (a time limit): 128 + 15, as if the signal had ended the process.
-  return code == 130 && g_signal == SIGTERM ? 143 : code;
+  return code;
 }
 
 }  // namespace lida::cli

@@ -44,9 +44,10 @@ ProgressMode progress_mode(const std::string& choice, std::ostream& err);
 void add_rank_timeout_option(CLI::App& sub, RunOptions& o, CLI::Option* mpi_flag);
 
 // Copies the options into an ExperimentRequest or a SweepRequest (the same fields); `stop` is
-// what Ctrl-C sets.
+// what Ctrl-C and SIGTERM set, `signal` which of them did (run_interruptible).
 template <class Request>
-void fill_request(Request& req, const RunOptions& o, const std::atomic<bool>* stop, std::ostream& err) {
+void fill_request(Request& req, const RunOptions& o, const std::atomic<bool>* stop, const std::atomic<int>* signal,
+                  std::ostream& err) {
   req.file = o.file;
   req.out_dir = o.out;
   if (o.seed >= 0) req.seed = static_cast<std::uint64_t>(o.seed);
@@ -59,6 +60,7 @@ void fill_request(Request& req, const RunOptions& o, const std::atomic<bool>* st
   req.overwrite = o.overwrite;
   req.progress = progress_mode(o.progress, err);
   req.stop = stop;
+  req.stop_signal = signal;
   req.logs = parse_log_options(o.logs);
 }
 
@@ -67,8 +69,9 @@ Registry command_registry();
 
 // Runs `body` with SIGINT (Ctrl-C) and SIGTERM (`timeout`, systemd, a batch system's time
 // limit) setting the flag it is given instead of ending the process; the previous handlers are
-// restored afterwards. Returns what `body` returns, except that an interrupted run (130) that
-// SIGTERM stopped returns 143.
-int run_interruptible(const std::function<int(const std::atomic<bool>* stop)>& body);
+// restored afterwards; `signal` is the signal that set the flag (0 before). Returns what `body`
+// returns: the run's own exit code (interrupt_exit_code: 143 for SIGTERM, 130 for SIGINT), which
+// in an MPI job is that of the signal that stopped the job, on every rank.
+int run_interruptible(const std::function<int(const std::atomic<bool>* stop, const std::atomic<int>* signal)>& body);
 
 }  // namespace lida::cli

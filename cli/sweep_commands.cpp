@@ -17,11 +17,11 @@ namespace {
 int run_sweep_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
   // Before anything else, on the main thread: only this thread will talk to the other ranks.
   // (Without an MPI build the sweep's validation reports --mpi as a usage error.)
-  if (o.mpi && mpi_built()) start_mpi();
+  if (o.mpi && mpi_built()) start_mpi(std::chrono::seconds(o.rank_timeout));
   Registry registry = command_registry();
-  return run_interruptible([&](const std::atomic<bool>* stop) {
+  return run_interruptible([&](const std::atomic<bool>* stop, const std::atomic<int>* signal) {
     SweepRequest req;
-    fill_request(req, o, stop, err);
+    fill_request(req, o, stop, signal, err);
     return sweep_main(req, registry, out, err);
   });
 }

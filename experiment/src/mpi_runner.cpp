@@ -24,21 +24,24 @@ namespace lida::detail {
 // they poll, sleeping briefly, rather than wait in MPI, which would keep a core busy.
 //
 // A rank's main thread posts a heartbeat to rank 0 whenever it posted nothing for a while
-// (heartbeat_interval), so that a long unit does not look like silence. Rank 0 gives up on a
-// rank it heard nothing from for the rank timeout (--rank-timeout): it stops the run as an
-// interrupt does, keeps what the other ranks finished, and ends the job (runner.cpp), since the
-// lost rank's units never come back and MPI_Finalize would wait for it.
+// (mpi::keep_alive, heartbeat_interval), so that a long unit does not look like silence, and
+// rank 0's main thread does the same for every other rank. Rank 0 gives up on a rank it heard
+// nothing from for the rank timeout (--rank-timeout): it stops the run as an interrupt does,
+// keeps what the other ranks finished, and ends the job (runner.cpp), since the lost rank's
+// units never come back and MPI_Finalize would wait for it. Any other rank that heard nothing
+// from rank 0 for the rank timeout, while running units or waiting for the verdict, ends the
+// job (mpi::lose_rank): rank 0 writes every file, so there is nothing for it to keep.
 
 namespace {
 
 constexpr int kTagRequest = 1;    // rank k -> 0: a worker of mine wants a unit
 constexpr int kTagAssign = 2;     // 0 -> k: the unit to run, or -1: none left
 constexpr int kTagResult = 3;     // k -> 0: a finished unit
-constexpr int kTagInterrupt = 4;  // k -> 0: I was interrupted (Ctrl-C)
+constexpr int kTagInterrupt = 4;  // k -> 0: I was interrupted (Ctrl-C); the signal, one byte
 constexpr int kTagFinished = 5;   // k -> 0: my workers ended; nothing more comes from me
 constexpr int kTagStop = 6;       // 0 -> k: end your units after their current trial
 constexpr int kTagVerdict = 7;    // 0 -> k: how the run ended, so that every rank exits alike
-constexpr int kTagHeartbeat = 8;  // k -> 0: I am alive (nothing else to say for a while)
+// (Heartbeats are mpi::keep_alive's own.)
 
 constexpr std::chrono::milliseconds kPoll{2};
 
@@ -250,7 +253,6 @@ std::size_t take_unit_result(Json j, std::vector<UnitSlot>& slots, int rank, std
 // or the run stops; returns once every rank's workers ended and their results are in, or the
 // rank that stayed silent past the timeout was given up on (then its words, "" otherwise).
 std::string serve_units(UnitPool& pool, std::ostream& err) {
-  using Clock = std::chrono::steady_clock;
   const int ranks = process_count();
   Dispatcher local(pool.threads);
   std::vector<std::thread> workers;
@@ -268,8 +270,8 @@ std::string serve_units(UnitPool& pool, std::ostream& err) {
   std::vector<bool> finished(static_cast<std::size_t>(ranks), false);
   int finished_ranks = 0;
   bool told_to_stop = false;
-  std::vector<Clock::time_point> heard(static_cast<std::size_t>(ranks), Clock::now());
-  Clock::time_point last_poll = Clock::now();
+  for (int r = 1; r < ranks; ++r) mpi::expect(r);
+  const auto heartbeat = mpi::heartbeat_interval(pool.rank_timeout);
   std::string lost;
   for (;;) {
     const Dispatcher::Events events = local.take(kPoll);
@@ -277,10 +279,7 @@ std::string serve_units(UnitPool& pool, std::ostream& err) {
     while (std::optional<mpi::Message> m = mpi::receive()) {
       const auto source = static_cast<std::size_t>(m->source);
       if (finished[source]) continue;  // a lost rank come back: its units were given up on
-      heard[source] = Clock::now();
       switch (m->tag) {
-        case kTagHeartbeat:
-          break;
         case kTagRequest:
           requests.emplace_back(m->source, 0u);
           break;
@@ -291,6 +290,8 @@ std::string serve_units(UnitPool& pool, std::ostream& err) {
           break;
         }
         case kTagInterrupt:
+          // The signal that interrupted that rank (one byte; none: unknown).
+          if (pool.stop_signal_elsewhere == 0 && !m->data.empty()) pool.stop_signal_elsewhere = m->data[0];
           pool.stop_elsewhere = true;
           break;
         case kTagFinished:
@@ -302,14 +303,10 @@ std::string serve_units(UnitPool& pool, std::ostream& err) {
                                    std::to_string(m->source));
       }
     }
-    // A pause of this process itself (its node, a Ctrl-Z of the job) is not the others' silence.
-    const Clock::time_point now = Clock::now();
-    if (now - last_poll > std::chrono::seconds(1))
-      for (auto& t : heard) t += now - last_poll;
-    last_poll = now;
+    // (mpi::silent does not count a pause of this process itself, its node or a Ctrl-Z of the job.)
     for (int r = 1; r < ranks && lost.empty(); ++r) {
       const auto k = static_cast<std::size_t>(r);
-      if (finished[k] || now - heard[k] <= pool.rank_timeout) continue;
+      if (finished[k] || !mpi::silent(r, pool.rank_timeout)) continue;
       lost = mpi::silent_rank(r, pool.rank_timeout);
       err << "lida: error: " << lost << "; ending the job\n";
       err.flush();
@@ -332,6 +329,7 @@ std::string serve_units(UnitPool& pool, std::ostream& err) {
       else if (!finished[static_cast<std::size_t>(rank)])
         mpi::post(rank, kTagAssign, cbor(Json(g)));
     }
+    mpi::keep_alive(heartbeat);  // the other ranks wait for their next unit, or for the end
     if (events.running == 0 && finished_ranks == ranks - 1) break;
   }
   for (auto& t : workers) t.join();
@@ -365,11 +363,8 @@ void work_for_rank0(UnitPool& pool, const ExperimentRequest& req) {
   std::deque<unsigned> waiting;  // workers whose request went to rank 0, in order
   bool told_interrupt = false;
   const auto heartbeat = mpi::heartbeat_interval(req.rank_timeout);
-  auto last_post = std::chrono::steady_clock::now();
-  auto post = [&](int tag, mpi::Bytes data) {
-    mpi::post(0, tag, std::move(data));
-    last_post = std::chrono::steady_clock::now();
-  };
+  auto post = [&](int tag, mpi::Bytes data) { mpi::post(0, tag, std::move(data)); };
+  mpi::expect(0);
   for (;;) {
     Dispatcher::Events events = local.take(kPoll);
     for (const unsigned w : events.asked) {
@@ -378,10 +373,11 @@ void work_for_rank0(UnitPool& pool, const ExperimentRequest& req) {
     }
     for (auto& r : events.results) post(kTagResult, std::move(r));
     if (!told_interrupt && req.stop != nullptr && req.stop->load()) {
-      post(kTagInterrupt, {});
+      const int signal = req.stop_signal != nullptr ? req.stop_signal->load() : 0;
+      post(kTagInterrupt, signal > 0 && signal < 256 ? mpi::Bytes{static_cast<std::uint8_t>(signal)} : mpi::Bytes{});
       told_interrupt = true;
     }
-    if (std::chrono::steady_clock::now() - last_post >= heartbeat) post(kTagHeartbeat, {});
+    mpi::keep_alive(heartbeat);
     while (std::optional<mpi::Message> m = mpi::receive()) {
       if (m->tag == kTagAssign && !waiting.empty()) {
         local.answer(waiting.front(), from_cbor(m->data).get<std::int64_t>());
@@ -394,6 +390,8 @@ void work_for_rank0(UnitPool& pool, const ExperimentRequest& req) {
       }
     }
     if (events.running == 0) break;
+    // Rank 0 stopped, hung or lost: its workers would wait for their next unit forever.
+    if (mpi::silent(0, req.rank_timeout)) mpi::lose_rank(0, req.rank_timeout);
   }
   for (auto& t : workers) t.join();
   mpi::post(0, kTagFinished, {});
@@ -401,7 +399,7 @@ void work_for_rank0(UnitPool& pool, const ExperimentRequest& req) {
 
 // Rank 0, at the end: tells the other ranks how the run ended (`error` null: as `outcome` says).
 void send_verdict(const std::exception_ptr& error, const ExperimentOutcome& outcome, std::chrono::seconds rank_timeout) {
-  Json v{{"trials_done", outcome.trials_done}, {"interrupted", outcome.interrupted}};
+  Json v{{"trials_done", outcome.trials_done}, {"interrupted", outcome.interrupted}, {"stop_signal", outcome.stop_signal}};
   if (error) v["error"] = error_json(error);
   if (!error) v["summary"] = outcome.summary;  // every rank judges --strict alike
   const mpi::Bytes b = cbor(v);
@@ -409,12 +407,14 @@ void send_verdict(const std::exception_ptr& error, const ExperimentOutcome& outc
   mpi::flush(rank_timeout);
 }
 
-// Any other rank: waits for rank 0's verdict (rank 0 writes the outputs first).
-Json wait_for_verdict() {
+// Any other rank: waits for rank 0's verdict (rank 0 writes the outputs first, keeping itself
+// alive meanwhile); ends the job when rank 0 is silent for `rank_timeout`.
+Json wait_for_verdict(std::chrono::seconds rank_timeout) {
+  mpi::expect(0);
   for (;;) {
     while (std::optional<mpi::Message> m = mpi::receive()) {
       if (m->tag == kTagVerdict) {
-        mpi::flush();
+        mpi::flush(rank_timeout);
         return from_cbor(m->data);
       }
       // A stop sent while this rank was finishing: nothing is left to stop.
@@ -422,6 +422,7 @@ Json wait_for_verdict() {
         throw std::runtime_error("unexpected message (tag " + std::to_string(m->tag) + ") from rank " +
                                  std::to_string(m->source));
     }
+    if (mpi::silent(0, rank_timeout)) mpi::lose_rank(0, rank_timeout);
     std::this_thread::sleep_for(kPoll);
   }
 }

@@ -31,7 +31,8 @@ void agree_on_setup(const std::function<void()>& setup, const Prepared& p, std::
                     std::ostream& err);
 
 // Rank 0: runs units on its own workers and hands out units to every rank until none is left
-// or the run stops; returns once every rank's workers ended and their results are in. A rank
+// or the run stops, keeping itself alive for them (mpi::keep_alive); returns once every rank's
+// workers ended and their results are in. A rank
 // that sent nothing for pool.rank_timeout (not even its heartbeat) is given up on: rank 0 prints
 // "lida: error: rank K sent nothing for N s (stopped, hung or lost); ending the job" on `err`,
 // stops the run as an interrupt does (pool.stop_elsewhere), waits for the other ranks' current
@@ -40,14 +41,16 @@ std::string serve_units(UnitPool& pool, std::ostream& err);
 
 // Any other rank: runs the units rank 0 hands out and sends their results, and a heartbeat
 // when it sent nothing else for mpi::heartbeat_interval(req.rank_timeout); returns once its
-// workers ended and rank 0 was told.
+// workers ended and rank 0 was told. Rank 0 silent for req.rank_timeout ends the job
+// (mpi::lose_rank(0)).
 void work_for_rank0(UnitPool& pool, const ExperimentRequest& req);
 
 // Rank 0, at the end: tells the other ranks how the run ended (`error` null: as `outcome` says);
 // a rank that takes nothing for `rank_timeout` ends the job (mpi::lose_rank).
 void send_verdict(const std::exception_ptr& error, const ExperimentOutcome& outcome, std::chrono::seconds rank_timeout);
 
-// Any other rank: waits for rank 0's verdict (rank 0 writes the outputs first).
-Json wait_for_verdict();
+// Any other rank: waits for rank 0's verdict (rank 0 writes the outputs first, with
+// mpi::keep_alive_while); rank 0 silent for `rank_timeout` ends the job (mpi::lose_rank(0)).
+Json wait_for_verdict(std::chrono::seconds rank_timeout);
 
 }  // namespace lida::detail

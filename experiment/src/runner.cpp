@@ -112,7 +112,7 @@ void print_summary_value(std::ostream& out, const std::string& indent, const std
 }  // namespace
 
 ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registry, std::ostream& out, std::ostream& err) {
-  if (req.mpi) start_mpi();
+  if (req.mpi) start_mpi(req.rank_timeout);
   const bool distributed = req.mpi && process_count() > 1;
   const int rank = distributed ? process_rank() : 0;
 
@@ -262,6 +262,7 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
   };
 
   std::string lost;  // rank 0: why it gave up on a silent rank ("" when it did not)
+  int stop_signal_elsewhere = 0;  // rank 0: the signal another rank reported (UnitPool)
   if (!distributed) {
     std::atomic<std::size_t> next{0};
     auto worker = [&] {
@@ -279,7 +280,8 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
       for (auto& t : pool) t.join();
     }
   } else {
-    UnitPool pool{slots, threads, run_slot, stop, failed, stop_elsewhere, progress, keep, req.rank_timeout};
+    UnitPool pool{slots,    threads, run_slot, stop,           failed, stop_elsewhere, stop_signal_elsewhere,
+                  progress, keep,    req.rank_timeout};
     // A failure here (not in a unit: those are results) leaves the ranks unable to agree on an
     // end; ending the whole job is the way not to leave any of them waiting.
     Json verdict;
@@ -288,7 +290,7 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
         lost = serve_units(pool, err);
       } else {
         work_for_rank0(pool, req);
-        verdict = wait_for_verdict();
+        verdict = wait_for_verdict(req.rank_timeout);
       }
     } catch (const std::exception& e) {
       mpi::abort_job(std::string("internal error while running the units: ") + e.what());
@@ -298,6 +300,7 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
     if (rank != 0) {
       result.trials_done = verdict.at("trials_done").get<std::size_t>();
       result.interrupted = verdict.at("interrupted").get<bool>();
+      result.stop_signal = verdict.value("stop_signal", 0);
       if (verdict.contains("summary")) result.summary = verdict.at("summary");
       result.seconds = progress.elapsed();
       if (verdict.contains("error")) std::rethrow_exception(error_from_json(verdict.at("error"), -1));
@@ -318,8 +321,13 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
       return;
     }
     result.trials_done = progress.done();
-    result.interrupted = ((req.stop != nullptr && req.stop->load()) || stop_elsewhere.load()) && !failed.load() &&
+    const bool stopped_here = req.stop != nullptr && req.stop->load();
+    result.interrupted = (stopped_here || stop_elsewhere.load()) && !failed.load() &&
                          result.trials_done < result.trials_total;
+    // This process's own signal first: a rank's report may have come before it, but rank 0 was
+    // stopped by its own anyway.
+    if (result.interrupted)
+      result.stop_signal = stopped_here ? (req.stop_signal != nullptr ? req.stop_signal->load() : 0) : stop_signal_elsewhere;
     result.units_saved = resumed + kept.load();
     const std::string resume_hint = std::to_string(result.units_saved) + " of " + std::to_string(slots.size()) +
                                     " units are saved in " + store->path() + "; the same command with --resume runs the other " +
@@ -388,17 +396,19 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
     finish();
     return result;
   }
+  // The other ranks wait meanwhile, watching rank 0: it keeps itself alive for them.
+  const auto heartbeat = mpi::heartbeat_interval(req.rank_timeout);
   if (!lost.empty()) {
     // The lost rank waits for no verdict and MPI_Finalize would wait for it: end the job here.
     try {
-      finish();
+      mpi::keep_alive_while(finish, heartbeat);
     } catch (...) {
       report_experiment_error(std::current_exception(), req, err);
     }
     mpi::end_job(1);
   }
   try {
-    finish();
+    mpi::keep_alive_while(finish, heartbeat);
   } catch (...) {
     send_verdict(std::current_exception(), result, req.rank_timeout);
     throw;
@@ -451,7 +461,7 @@ std::vector<std::string> failed_checks(const Json& summary) {
 int experiment_main(const ExperimentRequest& req, Registry& registry, std::ostream& out, std::ostream& err) {
   try {
     const ExperimentOutcome r = run_experiment(req, registry, out, err);
-    if (r.interrupted) return 130;
+    if (r.interrupted) return interrupt_exit_code(r.stop_signal);
     if (req.strict) {
       const std::vector<std::string> failed = failed_checks(r.summary);
       if (!failed.empty()) {

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <charconv>
 #include <climits>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -70,13 +71,14 @@ Json summary_shape(Protocol& protocol, const std::vector<ConditionConfig>& condi
 
 // Runs `take` on rank 0, the sweep's writer; in an MPI job of several ranks every rank then
 // learns whether it failed and throws too (rank 0 says why, the others end with its exit code).
+// The others wait meanwhile, watching rank 0 (--rank-timeout), which keeps itself alive.
 void take_on_writer(const SweepRequest& req, const std::function<void()>& take) {
   const bool writer = process_rank() == 0;
   std::exception_ptr failure;
   std::uint8_t kind = 0;  // 1: bad input, 2: a failure
   if (writer) {
     try {
-      take();
+      mpi::keep_alive_while(take, mpi::heartbeat_interval(req.rank_timeout));
     } catch (const ConfigError&) {
       failure = std::current_exception();
       kind = 1;
@@ -297,6 +299,7 @@ SweepPlan validate_sweep(const SweepRequest& req, Registry& registry) {
     er.resume = req.resume;
     er.progress = req.progress;
     er.stop = req.stop;
+    er.stop_signal = req.stop_signal;
     er.log_sink = req.log_sink;
     er.logs = req.logs;
     er.python = req.python;
@@ -429,21 +432,27 @@ SweepOutcome run_sweep(const SweepRequest& req, Registry& registry, std::ostream
     if (writer()) dir.write_csv("sweep.csv", result.columns, result.rows);
   };
 
-  // Whether to start no further point. In an MPI job the ranks decide together, since every
-  // rank must run the same points (a rank alone would wait for the others forever).
-  auto stop_requested = [&] {
-    const bool mine = req.stop != nullptr && req.stop->load();
+  // Whether to start no further point: the signal that asked for it (a stop without one counts
+  // as SIGINT), 0 for none. In an MPI job the ranks decide together, since every rank must run
+  // the same points (a rank alone would wait for the others forever), and take the same signal:
+  // rank 0's, else the lowest rank's.
+  auto stop_requested = [&]() -> int {
+    int mine = 0;
+    if (req.stop != nullptr && req.stop->load()) {
+      const int s = req.stop_signal != nullptr ? req.stop_signal->load() : 0;
+      mine = s > 0 && s < 256 ? s : SIGINT;
+    }
     if (!req.mpi || process_count() < 2) return mine;
-    bool any = false;
-    for (const auto& b : mpi::all_gather(mpi::Bytes{static_cast<std::uint8_t>(mine ? 1 : 0)}, req.rank_timeout))
-      any = any || (!b.empty() && b[0] != 0);
-    return any;
+    for (const auto& b : mpi::all_gather(mpi::Bytes{static_cast<std::uint8_t>(mine)}, req.rank_timeout))
+      if (!b.empty() && b[0] != 0) return b[0];
+    return 0;
   };
 
   std::string resume_at;  // the point an interrupted sweep continues with
   for (std::size_t i = 0; i < spec.points.size(); ++i) {
-    if (stop_requested()) {
+    if (const int signal = stop_requested()) {
       result.interrupted = true;
+      result.stop_signal = signal;
       resume_at = spec.points[i].dir;
       break;
     }
@@ -476,6 +485,7 @@ SweepOutcome run_sweep(const SweepRequest& req, Registry& registry, std::ostream
     write_yaml();
     if (o.interrupted) {
       result.interrupted = true;
+      result.stop_signal = o.stop_signal;
       resume_at = pt.dir;
       if (writer())
         out << what << ": interrupted after " << o.trials_done << "/" << o.trials_total << " trials (not in sweep.csv; "
@@ -527,11 +537,14 @@ SweepOutcome run_sweep(const SweepRequest& req, Registry& registry, std::ostream
   write_yaml();
   if (values.empty()) write_csv();  // the header alone: nothing completed
 
+  // The other ranks wait for the plot (watching rank 0), rather than in MPI_Finalize, which
+  // has no timeout.
   bool drawn = false;
-  if (writer() && spec.plot && req.plots && !values.empty()) {
-    result.plot_warning = run_sweep_plot(spec, req.out_dir, req);
-    drawn = result.plot_warning.empty();
-  }
+  if (spec.plot && req.plots && !values.empty())
+    take_on_writer(req, [&] {
+      result.plot_warning = run_sweep_plot(spec, req.out_dir, req);
+      drawn = result.plot_warning.empty();
+    });
   if (writer()) {
     // Only what this run wrote (the directory may hold an older sweep's files).
     result.files = dir.written();
@@ -551,7 +564,7 @@ SweepOutcome run_sweep(const SweepRequest& req, Registry& registry, std::ostream
 int sweep_main(const SweepRequest& req, Registry& registry, std::ostream& out, std::ostream& err) {
   try {
     const SweepOutcome r = run_sweep(req, registry, out, err);
-    return r.interrupted ? 130 : 0;
+    return r.interrupted ? interrupt_exit_code(r.stop_signal) : 0;
   } catch (const ConfigError& e) {
     // In an MPI job every rank fails alike (run_experiment rethrows rank 0's failure on the
     // others); rank 0 says so.

@@ -153,6 +153,8 @@ struct UnitPool {
   std::atomic<bool>& failed;
   // Rank 0: another rank was interrupted. Other ranks: rank 0 said stop.
   std::atomic<bool>& stop_elsewhere;
+  // Rank 0: the signal that interrupted the first other rank that reported one (0: none).
+  int& stop_signal_elsewhere;
   Progress& progress;
   // Rank 0: called with a unit's index once its result is in (another rank's too).
   std::function<void(std::size_t)> keep;

@@ -1,6 +1,7 @@
 # Distributed experiment runs (`lida experiment --mpi`, docs/cluster.md): outputs of 1, 2 and 3
 # ranks compared byte for byte with a single process, a failing unit on one rank, a
-# configuration error, an interrupt, a stopped rank. Each test starts `mpirun` (a shell script drives it).
+# configuration error, an interrupt, a SIGTERM to one rank, a stopped rank, a stopped rank 0, a
+# rank stopped before MPI_Init, a short rank timeout. Each test starts `mpirun` (a shell script drives it).
 if(NOT TARGET lida)
   return()
 endif()
@@ -44,7 +45,11 @@ set(lida_mpi_tests
   "mpi: units failing on every rank end the job with exit 1|fail-all|90"
   "mpi: a configuration error is reported once and every rank exits 2|config-error|90"
   "mpi: Ctrl-C on rank 0 stops every rank, keeps the completed trials, exit 130|interrupt|90"
-  "mpi: a stopped rank is given up on within --rank-timeout, the completed trials kept, exit 1|stopped-rank|150")
+  "mpi: a stopped rank is given up on within --rank-timeout, the completed trials kept, exit 1|stopped-rank|150"
+  "mpi: SIGTERM to one rank ends every rank with exit 143, the completed trials kept|sigterm-one-rank|150"
+  "mpi: a stopped rank 0 is given up on by the others within --rank-timeout, exit 1|stopped-rank0|90"
+  "mpi: a rank stopped before MPI_Init ends the job within --rank-timeout, exit 1|init-timeout|60"
+  "mpi: rank 0's writing and plots are not taken for silence (--rank-timeout 1)|short-timeout|150")
 foreach(t ${lida_mpi_tests})
   string(REPLACE "|" ";" parts "${t}")
   list(GET parts 0 name)

@@ -105,6 +105,49 @@ mpirun_np() {
   "$MPIEXEC" "${mpi_flags[@]}" -np "$np" "$@"
 }
 
+# The reduced paper run (files of config/ only, so that a build without the tests' fixture
+# can run the case): 740 trials in 22 units, about 15 s on 2 ranks of 1 thread.
+paper_reduced=("$LIDA_SOURCE_DIR/config/experiments/paper.yaml" --set protocol.params.blocks=2
+               --set protocol.params.sequences=2 --progress lines --no-plots)
+
+# The pid of the lida process of rank $2 among those whose command line contains $1 (Open MPI,
+# PMIx: the rank is in its environment); "" when there is none.
+rank_pid() {
+  local pattern=$1 rank=$2 pid env_of
+  for pid in $(pgrep -f -- "$pattern" || true); do
+    [ "$(cat "/proc/$pid/comm" 2> /dev/null)" = lida ] || continue
+    env_of=$(tr '\0' '\n' < "/proc/$pid/environ" 2> /dev/null || true)
+    if [[ $env_of =~ (^|$'\n')(OMPI_COMM_WORLD_RANK|PMIX_RANK)=$rank($'\n'|$) ]]; then
+      echo "$pid"
+      return
+    fi
+  done
+}
+
+# Waits (at most 30 s) until the run whose command line contains $1 is going: rank $2's process
+# exists and rank 0 printed its first progress line in $3. Prints rank $2's pid.
+wait_going() {
+  local pattern=$1 rank=$2 err=$3 pid=""
+  for _ in $(seq 1 300); do
+    [ -n "$pid" ] || pid=$(rank_pid "$pattern" "$rank")
+    if [ -n "$pid" ] && grep -q '^progress: ' "$err" 2> /dev/null; then break; fi
+    sleep 0.1
+  done
+  [ -n "$pid" ] || fail "rank $rank's process not found"
+  grep -q '^progress: ' "$err" || fail "the run did not get going"
+  echo "$pid"
+}
+
+# A rank's command: runs the command after $1 and writes its exit code to $1/RANK.
+cat > "$work/rank.sh" <<'EOF'
+codes=$1
+shift
+"$@"
+code=$?
+echo "$code" > "$codes/${OMPI_COMM_WORLD_RANK:-${PMIX_RANK:-unknown}}"
+exit "$code"
+EOF
+
 case "$case_name" in
 no-mpi)
   run nompi -- "$LIDA" experiment "$LIDA_SOURCE_DIR/config/experiments/wolpert1995.yaml" --out "$work/out" --mpi
@@ -268,6 +311,100 @@ stopped-rank)
   rows=$(($(wc -l < "$work/out/trials.csv") - 1))
   [ "$rows" -gt 0 ] && [ "$rows" -lt 740 ] || fail "trials.csv has $rows rows"
   echo "   $rows trials kept"
+  ;;
+
+sigterm-one-rank)
+  # SIGTERM to one rank alone (as `kill` or a scheduler that signals one task), rank 0 and then
+  # rank 1: the other rank learns of the stop from it, and every rank exits 143 as the signalled
+  # one does (130 is Ctrl-C's: the interrupt case), the completed trials kept.
+  for target in 0 1; do
+    out=$work/out-$target
+    codes=$work/codes-$target
+    mkdir -p "$codes"
+    timeout -k 5 120 "$MPIEXEC" "${mpi_flags[@]}" -np 2 bash "$work/rank.sh" "$codes" \
+      "$LIDA" experiment "${paper_reduced[@]}" --mpi --threads 1 --out "$out" \
+      > "$work/term-$target.out" 2> "$work/term-$target.err" < /dev/null &
+    launcher=$!
+    pid=$(wait_going "--out $out" "$target" "$work/term-$target.err") || { kill "$launcher" || true; exit 1; }
+    kill -TERM "$pid"
+    set +e
+    wait "$launcher"
+    code=$?
+    set -e
+    echo "-- term-$target: exit $code (SIGTERM to rank $target)"
+    for r in 0 1; do
+      [ -f "$codes/$r" ] || { cat "$work/term-$target.err"; fail "rank $r did not exit by itself (SIGTERM to rank $target)"; }
+      [ "$(cat "$codes/$r")" = 143 ] || { cat "$work/term-$target.err"; fail "rank $r exited $(cat "$codes/$r") after a SIGTERM to rank $target, expected 143"; }
+    done
+    expect_code 143 "term-$target"
+    expect_match "$(cat "$work/term-$target.out")" \
+      "experiment paper: [0-9]+/740 trials, 3 conditions, 22 units \(interrupted: the completed trials are kept\)" "stdout"
+    grep -q '"interrupted": true' "$out/summary.json" || fail "summary.json does not say interrupted"
+    rows=$(($(wc -l < "$out/trials.csv") - 1))
+    [ "$rows" -gt 0 ] && [ "$rows" -lt 740 ] || fail "trials.csv has $rows rows"
+    echo "   SIGTERM to rank $target: both ranks exited 143, $rows trials kept"
+  done
+  ;;
+
+stopped-rank0)
+  # Rank 0 is stopped (SIGSTOP) once the run is going: rank 1, which waits for its next unit,
+  # must give up on it within --rank-timeout, say so, and end the job with exit 1 (the launcher
+  # ends the stopped rank too). Rank 0 writes the files, so none is written; the units saved
+  # before stay for --resume.
+  limit=5
+  timeout -k 5 120 "$MPIEXEC" "${mpi_flags[@]}" -np 2 "$LIDA" experiment "${paper_reduced[@]}" --mpi --threads 1 \
+    --rank-timeout "$limit" --out "$work/out" > "$work/stop0.out" 2> "$work/stop0.err" < /dev/null &
+  launcher=$!
+  rank0=$(wait_going "--rank-timeout $limit --out $work/out" 0 "$work/stop0.err") || { kill "$launcher" || true; exit 1; }
+  kill -STOP "$rank0"
+  stopped=$(date +%s)
+  set +e
+  wait "$launcher"
+  code=$?
+  set -e
+  elapsed=$(( $(date +%s) - stopped ))
+  echo "-- stop0: exit $code after $elapsed s"
+  gone=""
+  for _ in $(seq 1 100); do
+    kill -0 "$rank0" 2> /dev/null || { gone=yes; break; }
+    sleep 0.1
+  done
+  [ -n "$gone" ] || { kill -KILL "$rank0" 2> /dev/null || true; fail "the stopped rank 0 was left running"; }
+  expect_code 1 stop0
+  err=$(cat "$work/stop0.err")
+  expect_match "$err" "(^|"$'\n'")lida: error: rank 1: rank 0 sent nothing for $limit s \(stopped, hung or lost\); ending the job"$'\n' "stderr"
+  [ "$elapsed" -le $((limit + 20)) ] || fail "ended $elapsed s after rank 0 was stopped (timeout $limit s)"
+  [ ! -e "$work/out/summary.json" ] || fail "a summary was written"
+  [ -d "$work/out/.units" ] || fail "no .units folder for --resume"
+  ;;
+
+init-timeout)
+  # Rank 1 stops itself before it starts lida, so it never joins MPI_Init: rank 0's MPI_Init
+  # would wait for it forever. Rank 0 must end within --rank-timeout with the reason, and the
+  # launcher the job, with exit 1, before anything is written.
+  limit=3
+  args=(experiment "${paper_reduced[@]}" --mpi --threads 1 --rank-timeout "$limit" --out "$work/out")
+  start=$(date +%s)
+  run init -- timeout -k 5 60 "$MPIEXEC" "${mpi_flags[@]}" -np 1 "$LIDA" "${args[@]}" \
+    : -np 1 bash -c 'kill -STOP $$; exec "$@"' rank1 "$LIDA" "${args[@]}"
+  elapsed=$(( $(date +%s) - start ))
+  echo "   ended after $elapsed s"
+  expect_code 1 init
+  expect_match "$(cat "$work/init.err")" "(^|"$'\n'")lida: error: rank 0: MPI_Init did not return within $limit s \(a rank of the job stopped, hung or lost before it joined; --rank-timeout\); ending this process"$'\n' "stderr"
+  [ "$elapsed" -le $((limit + 20)) ] || fail "ended after $elapsed s (timeout $limit s)"
+  [ ! -e "$work/out" ] || fail "an output directory was made"
+  ;;
+
+short-timeout)
+  # --rank-timeout 1 on a sweep whose points and sweep.png are plotted: rank 0's writing and
+  # plotting (over a second each with matplotlib) are not silence, since rank 0 keeps itself
+  # alive meanwhile, and neither are the points' starts. The job completes, exit 0.
+  run sweep -- timeout -k 5 120 "$MPIEXEC" "${mpi_flags[@]}" -np 2 "$LIDA" sweep \
+    "$LIDA_SOURCE_DIR/config/sweeps/wolpert_mass.yaml" --mpi --threads 1 --rank-timeout 1 --progress none --out "$work/out"
+  expect_code 0 sweep
+  expect_match "$(cat "$work/sweep.out")" "sweep wolpert-believed-mass: 6/6 points"$'\n' "stdout"
+  if grep -q "sent nothing" "$work/sweep.err"; then cat "$work/sweep.err"; fail "a rank was taken for silent"; fi
+  [ "$(($(wc -l < "$work/out/sweep.csv") - 1))" -eq 6 ] || fail "sweep.csv does not have 6 rows"
   ;;
 
 *)

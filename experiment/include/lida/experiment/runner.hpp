@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdint>
 #include <exception>
 #include <iosfwd>
@@ -50,6 +51,9 @@ struct ExperimentRequest {
   // Set (e.g. by a SIGINT handler) to stop: units finish their current trial and stop, the
   // completed trials are kept and written. nullptr: never.
   const std::atomic<bool>* stop = nullptr;
+  // The signal that set `stop` (SIGINT, SIGTERM; 0 or nullptr: none known), for the exit code
+  // (interrupt_exit_code) and, with mpi, for the other ranks of the job.
+  const std::atomic<int>* stop_signal = nullptr;
   // Where the agents' logs go (nullptr: stderr).
   spdlog::sink_ptr log_sink;
   // --log: levels laid over every unit's agent once its configuration is built; they change
@@ -71,6 +75,10 @@ struct ExperimentOutcome {
   std::size_t trials_done = 0;
   std::size_t trials_total = 0;
   bool interrupted = false;
+  // Interrupted: the signal that stopped the run (0: none known). With mpi in a job of several
+  // ranks it is the job's, the same on every rank: rank 0's own, else the first another rank
+  // reported to it, so that a rank told to stop by another exits as that rank does.
+  int stop_signal = 0;
   Json summary;                        // what the protocol's write_outputs returned
   std::vector<std::string> files;      // written, relative to the output directory
   double seconds = 0.0;
@@ -106,8 +114,12 @@ struct ExperimentOutcome {
 ExperimentOutcome run_experiment(const ExperimentRequest& request, Registry& registry, std::ostream& out,
                                  std::ostream& err);
 
-// run_experiment with the command line's exit codes: 0 done, 130 interrupted (the data of the
-// completed trials written), 2 bad configuration (every error printed), 1 runtime failure; with
+// The exit code of a run interrupted by `signal`: 143 (128 + 15) for SIGTERM, as if the signal had
+// ended the process, and 130 (Ctrl-C) for SIGINT or an unknown signal.
+inline int interrupt_exit_code(int signal) { return signal == SIGTERM ? 143 : 130; }
+
+// run_experiment with the command line's exit codes: 0 done, 130 or 143 interrupted
+// (interrupt_exit_code of outcome.stop_signal; the data of the completed trials written), 2 bad configuration (every error printed), 1 runtime failure; with
 // request.strict, 3 when the protocol's summary (what write_outputs returned) says a check failed:
 // its `passed` is false, or an entry of its `checks` is "fail" or has `passed: false`.
 int experiment_main(const ExperimentRequest& request, Registry& registry, std::ostream& out, std::ostream& err);

@@ -41,6 +41,7 @@ struct SweepRequest {
   bool resume = false;                // --resume: continue the sweep in out_dir (see run_sweep)
   ProgressMode progress = ProgressMode::kLines;
   const std::atomic<bool>* stop = nullptr;  // set to stop (SIGINT); nullptr: never
+  const std::atomic<int>* stop_signal = nullptr;  // the signal that set it (ExperimentRequest::stop_signal)
   spdlog::sink_ptr log_sink;                // the agents' logs (nullptr: stderr)
   LogOptions logs;                          // --log, for every point (ExperimentRequest::logs)
   std::string python;                       // as ExperimentRequest::python
@@ -65,6 +66,7 @@ struct SweepOutcome {
   std::size_t points_total = 0;
   std::size_t points_done = 0;  // completed points (the rows of sweep.csv)
   bool interrupted = false;
+  int stop_signal = 0;  // interrupted: the signal that stopped it, the job's with mpi (ExperimentOutcome's)
   std::vector<std::string> columns;  // of sweep.csv
   std::vector<Json> rows;
   // The rows of checks.csv: one per check of the completed points' summaries (their `checks`
@@ -82,7 +84,8 @@ struct SweepOutcome {
 // for the points before it. Sweep-level files are written on rank 0 only (process_rank()).
 SweepOutcome run_sweep(const SweepRequest& request, Registry& registry, std::ostream& out, std::ostream& err);
 
-// run_sweep with the command line's exit codes: 0 done, 130 interrupted, 2 bad configuration
+// run_sweep with the command line's exit codes: 0 done, 130 or 143 interrupted
+// (interrupt_exit_code of outcome.stop_signal), 2 bad configuration
 // (every error printed), 1 runtime failure.
 int sweep_main(const SweepRequest& request, Registry& registry, std::ostream& out, std::ostream& err);
 
