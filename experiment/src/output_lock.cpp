@@ -13,6 +13,7 @@
 #include <system_error>
 
 #include "lida/error.hpp"
+#include "lida/registry.hpp"
 
 namespace lida {
 namespace fs = std::filesystem;
@@ -75,38 +76,58 @@ std::vector<Entry> entries_of(const fs::path& dir) {
   return out;
 }
 
-bool is_ours(const Entry& e, const OutputKind& kind) {
-  if (!e.regular) return false;
-  if (is_temporary_output(e.name)) return true;
-  if (e.name == kind.marker || std::find(kind.names.begin(), kind.names.end(), e.name) != kind.names.end()) return true;
-  return std::any_of(kind.suffixes.begin(), kind.suffixes.end(), [&](const std::string& s) { return ends_with(e.name, s); });
+bool names_one_of(const std::string& name, const OutputKind& kind) {
+  return name == kind.marker || std::find(kind.names.begin(), kind.names.end(), name) != kind.names.end();
 }
 
-// What --overwrite removes from `dir`, in order, into `doomed`: the files, then each point
-// directory (its files, its marker, its lock file, itself), then the marker, so that a run
-// killed on the way leaves directories still marked as lida's; in `foreign` what it may not
-// remove (named relative to the top).
+// A file of `kind` by its exact name, or an unfinished temporary file of one.
+bool is_ours(const Entry& e, const OutputKind& kind) {
+  if (!e.regular) return false;
+  if (names_one_of(e.name, kind)) return true;
+  const std::string of = temporary_of(e.name);
+  return !of.empty() && names_one_of(of, kind);
+}
+
+bool is_kind_dir(const Entry& e, const OutputKind& kind) {
+  return e.directory && std::find(kind.dirs.begin(), kind.dirs.end(), e.name.substr(0, e.name.size() - 1)) != kind.dirs.end();
+}
+
+// A sweep's point directory: of its prefix, and itself a lida output directory.
+bool is_point(const Entry& e, const OutputKind& kind) {
+  return e.directory && kind.point_kind && !kind.point_prefix.empty() && e.name.rfind(kind.point_prefix, 0) == 0 &&
+         fs::is_regular_file(e.path / kind.point_kind->marker);
+}
+
+// What --overwrite removes from `dir` (a lida output directory of `kind`), in order, into
+// `doomed`: the files, then each point directory (its files, its marker, its lock file,
+// itself), then the marker, so that a run killed on the way leaves directories still marked as
+// lida's; into `ours` the names of lida's entries and into `foreign` those of the others, named
+// relative to the top, in the order of their names.
 void collect(const fs::path& dir, const std::string& prefix, const OutputKind& kind, std::vector<fs::path>& doomed,
-             std::vector<std::string>& foreign) {
+             std::vector<std::string>& ours, std::vector<std::string>& foreign) {
   std::vector<fs::path> points, whole;
   bool marked = false;
   for (const Entry& e : entries_of(dir)) {
     if (e.regular && e.name == kind.marker) {
       marked = true;
+      ours.push_back(prefix + e.name);
     } else if (is_ours(e, kind)) {
       doomed.push_back(e.path);
-    } else if (e.directory && std::find(kind.dirs.begin(), kind.dirs.end(), e.name.substr(0, e.name.size() - 1)) != kind.dirs.end()) {
+      ours.push_back(prefix + e.name);
+    } else if (is_kind_dir(e, kind)) {
       whole.push_back(e.path);
-    } else if (e.directory && !kind.point_prefix.empty() && e.name.rfind(kind.point_prefix, 0) == 0 &&
-               fs::is_regular_file(e.path / experiment_output_kind().marker)) {
+      ours.push_back(prefix + e.name);
+    } else if (is_point(e, kind)) {
       points.push_back(e.path);
+      ours.push_back(prefix + e.name);
     } else {
       foreign.push_back(prefix + e.name);
     }
   }
   for (const fs::path& w : whole) doomed.push_back(w);
   for (const fs::path& p : points) {
-    collect(p, prefix + p.filename().string() + "/", experiment_output_kind(), doomed, foreign);
+    std::vector<std::string> inner;  // the point's own entries: `ours` names the point itself
+    collect(p, prefix + p.filename().string() + "/", *kind.point_kind, doomed, inner, foreign);
     if (fs::is_regular_file(p / kOutputLockName)) doomed.push_back(p / kOutputLockName);
     doomed.push_back(p);
   }
@@ -161,21 +182,27 @@ OutputLock::~OutputLock() {
   ::close(fd_);
 }
 
-OutputKind experiment_output_kind() {
+OutputKind experiment_output_kind(const Registry& registry) {
   OutputKind k;
   k.marker = "effective_config.yaml";
   k.names = {"faults.json"};
+  for (const RegisteredType* t : registry.of_kind(TypeKind::Protocol)) {
+    if (!t->make_protocol) continue;
+    for (const std::string& name : t->make_protocol()->output_files())
+      if (name != k.marker && std::find(k.names.begin(), k.names.end(), name) == k.names.end()) k.names.push_back(name);
+  }
+  std::sort(k.names.begin(), k.names.end());
   k.dirs = {".units", "traces"};
-  k.suffixes = {".csv", ".json", ".md", ".png", ".yaml"};
   k.resumable = true;
   return k;
 }
 
-OutputKind sweep_output_kind() {
+OutputKind sweep_output_kind(const Registry& registry) {
   OutputKind k;
   k.marker = "sweep.yaml";
   k.names = {"sweep.csv", "checks.csv", "sweep.png"};
   k.point_prefix = "point-";
+  k.point_kind = std::make_shared<const OutputKind>(experiment_output_kind(registry));
   k.resumable = true;
   return k;
 }
@@ -187,26 +214,54 @@ bool is_temporary_output(const std::string& name) {
          name.find_first_not_of("0123456789", at + 6) == std::string::npos;
 }
 
+std::string temporary_of(const std::string& name) {
+  // NAME.part.<pid>
+  if (const std::size_t at = name.rfind(".part."); at != std::string::npos && at > 0 && at + 6 < name.size() &&
+                                                   name.find_first_not_of("0123456789", at + 6) == std::string::npos)
+    return name.substr(0, at);
+  if (!ends_with(name, ".part") || name.size() <= 5) return {};
+  const std::string base = name.substr(0, name.size() - 5);
+  // .NAME.<pid>.part
+  if (base.size() > 1 && base[0] == '.') {
+    const std::size_t dot = base.rfind('.');
+    if (dot > 1 && dot + 1 < base.size() && base.find_first_not_of("0123456789", dot + 1) == std::string::npos)
+      return base.substr(1, dot - 1);
+  }
+  return base;  // NAME.part
+}
+
 void claim_output_dir(const std::string& dir, const OutputKind& kind, bool overwrite, bool resume) {
   std::error_code ec;
   if (!fs::exists(dir, ec)) return;
   const std::vector<Entry> entries = entries_of(dir);
   if (entries.empty() || resume) return;
-  std::vector<std::string> names;
-  for (const Entry& e : entries) names.push_back(e.name);
-  if (!overwrite)
-    throw dir_error(dir, "this output directory already holds files of another run (" + some_names(names) +
-                             "); pass --overwrite to replace them" +
-                             (kind.resumable ? " or --resume to continue that run" : std::string()));
-  if (!fs::is_regular_file(fs::path(dir) / kind.marker, ec))
-    throw dir_error(dir, "--overwrite clears only a lida output directory, and this one holds no " + kind.marker + " (it holds " +
-                             some_names(names) + "); empty it yourself or choose another directory");
   std::vector<fs::path> doomed;
-  std::vector<std::string> foreign;
-  collect(dir, "", kind, doomed, foreign);
+  std::vector<std::string> ours, foreign;
+  const bool marked = fs::is_regular_file(fs::path(dir) / kind.marker, ec);
+  if (marked) {
+    collect(dir, "", kind, doomed, ours, foreign);
+  } else {
+    for (const Entry& e : entries) foreign.push_back(e.name);  // no lida output directory: nothing in it is lida's
+  }
+  const std::string not_ours = "files that are not lida's: " + some_names(foreign);
+  const std::string continue_it = kind.resumable ? " or --resume to continue that run" : std::string();
+  if (!overwrite) {
+    if (foreign.empty())
+      throw dir_error(dir, "this output directory already holds files of another run (" + some_names(ours) +
+                               "); pass --overwrite to replace them" + continue_it);
+    if (ours.empty())
+      throw dir_error(dir, "this output directory holds " + not_ours + "; move them away or choose another directory");
+    throw dir_error(dir, "this output directory already holds files of another run (" + some_names(ours) + ") and " +
+                             not_ours + (kind.resumable ? "; pass --resume to continue that run, or move them away and "
+                                                          "pass --overwrite to replace it"
+                                                        : "; move them away and pass --overwrite to replace that run"));
+  }
+  if (!marked)
+    throw dir_error(dir, "--overwrite clears only a lida output directory, and this one holds no " + kind.marker +
+                             "; it holds " + not_ours + "; empty it yourself or choose another directory");
   if (!foreign.empty())
-    throw dir_error(dir, "--overwrite clears only the files lida writes, and this directory also holds " + some_names(foreign) +
-                             " (not written by lida); move them away or choose another directory");
+    throw dir_error(dir, "--overwrite removes only lida's own files, and this directory also holds " + not_ours +
+                             "; nothing was removed: move them away or choose another directory");
   for (const fs::path& p : doomed)
     if (fs::remove_all(p, ec) == static_cast<std::uintmax_t>(-1) || ec) throw RuntimeError("--overwrite: cannot remove " + p.string() + ": " + ec.message());
 }

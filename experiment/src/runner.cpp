@@ -130,7 +130,7 @@ ExperimentOutcome run_experiment(const ExperimentRequest& req, Registry& registr
     if (req.resume) check_same_config(req.out_dir, "effective_config.yaml", p.effective_config);
     lock.emplace(req.out_dir);
     if (req.resume) check_same_config(req.out_dir, "effective_config.yaml", p.effective_config);
-    claim_output_dir(req.out_dir, experiment_output_kind(), req.overwrite, req.resume);
+    claim_output_dir(req.out_dir, experiment_output_kind(registry), req.overwrite, req.resume);
     dir.emplace(req.out_dir);
     store.emplace(req.out_dir);
     if (!req.resume) {

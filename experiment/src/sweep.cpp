@@ -364,7 +364,7 @@ SweepOutcome run_sweep(const SweepRequest& req, Registry& registry, std::ostream
     if (req.resume) check_same_config(req.out_dir, "sweep.yaml", sweep_yaml(plan, req));
     lock.emplace(req.out_dir);
     if (req.resume) check_same_config(req.out_dir, "sweep.yaml", sweep_yaml(plan, req));
-    claim_output_dir(req.out_dir, sweep_output_kind(), req.overwrite, req.resume);
+    claim_output_dir(req.out_dir, sweep_output_kind(registry), req.overwrite, req.resume);
   });
   FileOutputDir dir(req.out_dir);
   bool yaml_written = req.resume;

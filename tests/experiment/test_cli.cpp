@@ -5,10 +5,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <thread>
+
+#include <lida/protocols/wolpert1995.hpp>
 
 #include "support.hpp"
 
@@ -96,6 +99,11 @@ TEST_CASE("plots: a missing Python is a warning, the data are kept, exit 0, and 
   REQUIRE(png.size() > 1000);
   CHECK(png.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0);
   for (const auto& f : files_in(dir + "/plots")) CHECK(f.find(".part") == std::string::npos);
+  // Exactly the files the protocol says it writes (what --overwrite removes) and the runner's.
+  std::vector<std::string> declared = wolpert1995::Wolpert1995Protocol().output_files();
+  declared.emplace_back("effective_config.yaml");
+  std::sort(declared.begin(), declared.end());
+  CHECK(files_in(dir + "/plots") == declared);
 }
 
 TEST_CASE("Ctrl-C: the child stops after its current trials, writes complete files and exits 130",

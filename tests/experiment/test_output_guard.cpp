@@ -12,6 +12,8 @@
 #include <thread>
 #include <vector>
 
+#include <lida/experiment/output_lock.hpp>
+
 #include "support.hpp"
 
 using Catch::Matchers::Contains;
@@ -148,8 +150,8 @@ TEST_CASE("a rerun into a finished --out is refused and changes nothing, --overw
   const Run foreign = run_cli(file + " --out " + out + " --no-plots --overwrite");
   CHECK(foreign.code == 2);
   CHECK(foreign.err == "lida: configuration error:\n  --out " + out +
-                           ": --overwrite clears only the files lida writes, and this directory also holds extra/, notes.txt "
-                           "(not written by lida); move them away or choose another directory\n");
+                           ": --overwrite removes only lida's own files, and this directory also holds files that are not "
+                           "lida's: extra/, notes.txt; nothing was removed: move them away or choose another directory\n");
   CHECK(exists(out + "/effective_config.yaml"));
   CHECK(exists(out + "/notes.txt"));
 
@@ -160,9 +162,110 @@ TEST_CASE("a rerun into a finished --out is refused and changes nothing, --overw
   const Run stranger = run_cli(file + " --out " + other + " --no-plots --overwrite");
   CHECK(stranger.code == 2);
   CHECK(stranger.err == "lida: configuration error:\n  --out " + other +
-                            ": --overwrite clears only a lida output directory, and this one holds no effective_config.yaml "
-                            "(it holds data.csv); empty it yourself or choose another directory\n");
+                            ": --overwrite clears only a lida output directory, and this one holds no effective_config.yaml; "
+                            "it holds files that are not lida's: data.csv; empty it yourself or choose another directory\n");
   CHECK(read_file(other + "/data.csv") == "x\n1\n");
+}
+
+TEST_CASE("a user's notes.md in a finished --out survives --overwrite byte for byte, and the errors name it as not lida's",
+          "[experiment][cli][output_dir]") {
+  const std::string dir = fresh_dir("foreign");
+  const std::string file = write_experiment(dir, "movements: 60, units: 2");
+  const std::string out = dir + "/out";
+  REQUIRE(run_cli(file + " --out " + out + " --no-plots").code == 0);
+  const std::vector<std::string> files = files_in(out);
+  REQUIRE(files == std::vector<std::string>{"bias_variance.csv", "bias_variance_by_eta.csv", "effective_config.yaml",
+                                            "report.md", "summary.json", "trials.csv"});
+  // A Markdown file and a file without an extension of the user's, with bytes no run writes.
+  const std::string notes = "# my notes\r\n\tseed 3 looks right \xc3\xa9\n";
+  write_file(out + "/notes.md", notes);
+  write_file(out + "/log", "");
+  std::vector<std::string> before;
+  for (const auto& f : files) before.push_back(read_file(out + "/" + f));
+  auto unchanged = [&] {
+    CHECK(read_file(out + "/notes.md") == notes);
+    CHECK(read_file(out + "/log").empty());
+    for (std::size_t i = 0; i < files.size(); ++i) CHECK(read_file(out + "/" + files[i]) == before[i]);
+  };
+
+  const Run again = run_cli(file + " --out " + out + " --no-plots");
+  CHECK(again.code == 2);
+  CHECK(again.err == "lida: configuration error:\n  --out " + out +
+                         ": this output directory already holds files of another run (bias_variance.csv, "
+                         "bias_variance_by_eta.csv, effective_config.yaml, …) and files that are not lida's: log, notes.md; "
+                         "pass --resume to continue that run, or move them away and pass --overwrite to replace it\n");
+  unchanged();
+
+  // --overwrite refuses too: it would leave the user's files beside another run's.
+  const Run over = run_cli(file + " --out " + out + " --no-plots --seed 4 --overwrite");
+  CHECK(over.code == 2);
+  CHECK(over.err == "lida: configuration error:\n  --out " + out +
+                        ": --overwrite removes only lida's own files, and this directory also holds files that are not "
+                        "lida's: log, notes.md; nothing was removed: move them away or choose another directory\n");
+  CHECK(over.out.empty());
+  unchanged();
+
+  // lida's files are known by their exact names: those of any protocol (fig2.png is dong2015's),
+  // the runner's, and the unfinished temporary files of those names; a temporary file of
+  // another name is not lida's.
+  std::filesystem::rename(out + "/notes.md", dir + "/notes.md");
+  std::filesystem::rename(out + "/log", dir + "/log");
+  write_file(out + "/fig2.png", "old plot");
+  write_file(out + "/faults.json", "[]\n");
+  write_file(out + "/.probe.json.77.part", "half");
+  write_file(out + "/summary.json.part.123", "half");
+  write_file(out + "/draft.md.part.5", "half");
+  const Run temp = run_cli(file + " --out " + out + " --no-plots --seed 4 --overwrite");
+  CHECK(temp.code == 2);
+  CHECK(temp.err == "lida: configuration error:\n  --out " + out +
+                        ": --overwrite removes only lida's own files, and this directory also holds files that are not "
+                        "lida's: .probe.json.77.part, draft.md.part.5; nothing was removed: move them away or choose "
+                        "another directory\n");
+  CHECK(exists(out + "/fig2.png"));
+  std::filesystem::remove(out + "/.probe.json.77.part");
+  std::filesystem::remove(out + "/draft.md.part.5");
+  const Run replaced = run_cli(file + " --out " + out + " --no-plots --seed 4 --overwrite");
+  INFO(replaced.err);
+  CHECK(replaced.code == 0);
+  CHECK(files_in(out) == files);
+  CHECK_THAT(read_file(out + "/effective_config.yaml"), Contains("\nseed: 4\n"));
+  CHECK(read_file(dir + "/notes.md") == notes);
+}
+
+TEST_CASE("a --out holding only files that are not lida's is refused naming them, with or without --overwrite",
+          "[experiment][cli][output_dir]") {
+  const std::string dir = fresh_dir("foreign-only");
+  const std::string file = write_experiment(dir, "movements: 60, units: 2");
+  const std::string out = dir + "/out";
+  std::filesystem::create_directories(out + "/plots");
+  write_file(out + "/log", "started\n");
+  // Named like lida's files, but there is no effective_config.yaml: not a lida output directory.
+  write_file(out + "/trials.csv", "a\n1\n");
+  const Run plain = run_cli(file + " --out " + out + " --no-plots");
+  CHECK(plain.code == 2);
+  CHECK(plain.err == "lida: configuration error:\n  --out " + out +
+                         ": this output directory holds files that are not lida's: log, plots/, trials.csv; move them "
+                         "away or choose another directory\n");
+  const Run over = run_cli(file + " --out " + out + " --no-plots --overwrite");
+  CHECK(over.code == 2);
+  CHECK(over.err == "lida: configuration error:\n  --out " + out +
+                        ": --overwrite clears only a lida output directory, and this one holds no effective_config.yaml; "
+                        "it holds files that are not lida's: log, plots/, trials.csv; empty it yourself or choose another "
+                        "directory\n");
+  CHECK(read_file(out + "/log") == "started\n");
+  CHECK(read_file(out + "/trials.csv") == "a\n1\n");
+  CHECK(files_in(out) == std::vector<std::string>{"log", "plots", "trials.csv"});
+}
+
+TEST_CASE("temporary_of: the file a temporary file is written for", "[experiment][output_dir]") {
+  CHECK(temporary_of("trials.csv.part.4711") == "trials.csv");
+  CHECK(temporary_of("fig2.png.part") == "fig2.png");
+  CHECK(temporary_of(".probe.json.123.part") == "probe.json");
+  CHECK(temporary_of("notes.md") == "");
+  CHECK(temporary_of("notes.md.part.x1") == "");
+  CHECK(temporary_of("a.part.") == "");
+  CHECK(temporary_of(".part") == "");
+  CHECK(temporary_of(".hidden.part") == ".hidden");
 }
 
 TEST_CASE("a rerun with --overwrite killed with SIGKILL leaves no old file beside its effective_config.yaml",

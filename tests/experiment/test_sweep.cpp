@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <filesystem>
 #include <map>
 #include <cstdlib>
 #include <memory>
@@ -416,6 +417,39 @@ TEST_CASE("a sweep gives the same bytes for any --threads", "[experiment][sweep]
     CHECK(a == read_file(dir + "/t2/" + f));
   }
   CHECK(parse_csv(read_file(dir + "/t1/sweep.csv")).size() == 4);
+}
+
+TEST_CASE("sweep --overwrite: a user's file in a point directory is named as not lida's and nothing is removed",
+          "[experiment][sweep][output_dir]") {
+  const std::string dir = fresh_dir("sweep-foreign");
+  tiny_experiment(dir);
+  write_file(dir + "/s.yaml", "experiment: experiment.yaml\n"
+                              "grid: {seed: [1, 2]}\n"
+                              "summary: [peak_bias_m]\n");
+  SweepRequest req = request(dir + "/s.yaml", dir + "/out");
+  req.plots = false;
+  REQUIRE(run_sweep_in_process(req).code == 0);
+  const std::string notes = "point 1 is the odd one\n";
+  write_file(dir + "/out/point-001/notes.md", notes);
+  const std::string csv = read_file(dir + "/out/sweep.csv");
+
+  req.overwrite = true;
+  const Run r = run_sweep_in_process(req);
+  CHECK(r.code == 2);
+  CHECK(r.err == "lida: configuration error:\n  --out " + dir + "/out" +
+                     ": --overwrite removes only lida's own files, and this directory also holds files that are not "
+                     "lida's: point-001/notes.md; nothing was removed: move them away or choose another directory\n");
+  CHECK(read_file(dir + "/out/point-001/notes.md") == notes);
+  CHECK(read_file(dir + "/out/sweep.csv") == csv);
+  CHECK(files_in(dir + "/out/point-001") == std::vector<std::string>{"bias_variance.csv", "bias_variance_by_eta.csv",
+                                                                     "effective_config.yaml", "notes.md", "report.md",
+                                                                     "summary.json", "trials.csv"});
+
+  std::filesystem::remove(dir + "/out/point-001/notes.md");
+  const Run again = run_sweep_in_process(req);
+  INFO(again.err);
+  CHECK(again.code == 0);
+  CHECK(files_in(dir + "/out/point-001") == kPointFiles);
 }
 
 TEST_CASE("sweep file errors name the file, line and column, all at once", "[experiment][sweep][config]") {

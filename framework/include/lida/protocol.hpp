@@ -99,6 +99,11 @@ class Protocol {
   // Python script (path relative to the source tree's tools/plots) that draws the plots
   // from the output directory; "" for none.
   virtual std::string plot_script() const { return {}; }
+  // The name of every file write_outputs and the plot script may write into the output
+  // directory, whatever the parameters (it is asked of an instance that was not configured).
+  // `lida experiment --overwrite` removes these files (and the runner's own) and nothing else:
+  // a file of an earlier run that is not named here is not lida's. None by default.
+  virtual std::vector<std::string> output_files() const { return {}; }
 };
 
 }  // namespace lida

@@ -226,6 +226,11 @@ std::string report_markdown(const Analysis& a, const RunFacts& f) {
   return md.str();
 }
 
+std::vector<std::string> Dong2015Protocol::output_files() const {
+  return {"trials.csv", "probe.csv",   "fig2_within_trial.csv", "fig3_memory_of_errors.csv", "fig3_control.csv",
+          "summary.json", "report.md", "fig2.png",              "fig3.png",                  "fig3_control.png"};
+}
+
 Json Dong2015Protocol::write_outputs(const ExperimentData& data, OutputDir& out) {
   const std::vector<Json> none;
   auto table = [&](const char* name) -> const std::vector<Json>& {

@@ -318,6 +318,8 @@ class Dong2015Protocol final : public Protocol {
   std::vector<std::pair<std::string, std::string>> trial_key_aliases() const override;
   Json write_outputs(const ExperimentData& data, OutputDir& out) override;
   std::string plot_script() const override { return "dong2015.py"; }
+  // The CSV tables, summary.json, report.md and the three figures of dong2015.py.
+  std::vector<std::string> output_files() const override;
 
  private:
   std::vector<Experiment> experiments_;  // the selected ones, in the order exp1, exp2, exp2_control

@@ -103,6 +103,11 @@ class Wolpert1995Protocol final : public Protocol {
   void run_unit(std::size_t unit, UnitRunner& runner) override;
   Json write_outputs(const ExperimentData& data, OutputDir& out) override;
   std::string plot_script() const override { return "wolpert1995.py"; }
+  // trials.csv, bias_variance.csv, bias_variance_by_eta.csv, summary.json, report.md and the
+  // figure of wolpert1995.py, bias_variance.png.
+  std::vector<std::string> output_files() const override {
+    return {"trials.csv", "bias_variance.csv", "bias_variance_by_eta.csv", "summary.json", "report.md", "bias_variance.png"};
+  }
 
   // The label of the condition with learning rate η ("eta=0.6").
   static std::string label_for(double eta);
