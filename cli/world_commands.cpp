@@ -177,8 +177,9 @@ void add_world_commands(CLI::App& app, CommandSet& set, Registry& registry) {
     sub->add_option("--set", c->sets, "override a value: key.path=value, e.g. world.params.dt=0.002 (repeatable)");
     if (c->options.count("out") != 0)
       sub->add_flag("--overwrite", c->overwrite, "when the --out directory holds an earlier run's files, remove them first");
-    set.add(sub, [c, &registry](std::istream&, std::ostream& out, std::ostream& err) {
-      return run_world_command(*c, registry, out, err);
+    // An init-capture: capturing a structured binding itself needs a newer compiler (clang 16).
+    set.add(sub, [command_state = c, &registry](std::istream&, std::ostream& out, std::ostream& err) {
+      return run_world_command(*command_state, registry, out, err);
     });
   }
 }

@@ -131,7 +131,6 @@ class LiftSensoryMotorSystem final : public sms::SensoryMotorSystem {
   // Plan geometry (joint waypoints from inverse kinematics on the believed object pose).
   std::vector<double> q_pregrasp_, q_grasp_, q_lift_;
   std::int64_t reach_ticks_ = 120, descend_ticks_ = 60, settle_ticks_ = 15, grip_ticks_ = 45, lift_full_ticks_ = 100;
-  double gripped_force_ = 1.0;
 
   // Channels.
   std::vector<std::size_t> pos_sensor_, pos_cmd_, vel_cmd_, mode_cmd_;
