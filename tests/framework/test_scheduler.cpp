@@ -10,8 +10,13 @@
 
 // Counts heap allocations, to show that a steady-state tick allocates nothing. AddressSanitizer
 // replaces the allocation functions itself, so its build leaves this test out; the regular
-// build runs it.
-#if !defined(__SANITIZE_ADDRESS__)
+// build runs it. GCC says so with __SANITIZE_ADDRESS__, clang 14 only with __has_feature.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define LIDA_TEST_ASAN 1
+#endif
+#endif
+#if !defined(__SANITIZE_ADDRESS__) && !defined(LIDA_TEST_ASAN)
 #define LIDA_COUNT_ALLOCATIONS 1
 namespace {
 std::atomic<long> g_allocations{0};
